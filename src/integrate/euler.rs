@@ -1,0 +1,108 @@
+//! Explicit Euler: fixed step on the global grid t = n·h (the paper's eq. (21)), and the
+//! variable step with a step-doubling error estimate (MODEL.md section 8).
+
+use super::{Dynamics, OdeState, Step, StepError, Tolerance, next_grid_point, seconds};
+
+/// x + h·f0 over `duration_ns`.
+#[inline]
+pub(crate) fn euler<S: OdeState>(x: &S, f0: &S, duration_ns: i64) -> S {
+    x.add_scaled(f0, seconds(duration_ns))
+}
+
+/// One step of h and two of h/2 from `x` (f0 = f(x) reused): (full, doubled, extra calls).
+#[inline]
+pub(crate) fn doubled<S: OdeState, D: Dynamics<S>>(
+    dynamics: &D,
+    x: &S,
+    f0: &S,
+    duration_ns: i64,
+) -> (S, S, u64) {
+    let first_half_ns = duration_ns / 2;
+    let second_half_ns = duration_ns - first_half_ns;
+    let full = euler(x, f0, duration_ns);
+    let half = euler(x, f0, first_half_ns);
+    let f_half = dynamics.rates(&half);
+    let doubled = euler(&half, &f_half, second_half_ns);
+    (full, doubled, 1)
+}
+
+/// Fixed-step Euler. A step cut short by an event ends there; the next one finishes at the
+/// next grid point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FixedEuler {
+    pub step_ns: i64,
+}
+
+impl FixedEuler {
+    pub fn step<S: OdeState>(&self, t_ns: i64, x: &S, f0: &S, limit_ns: i64) -> Step<S> {
+        let duration_ns = (next_grid_point(t_ns, self.step_ns) - t_ns).min(limit_ns);
+        Step {
+            state: euler(x, f0, duration_ns),
+            duration_ns,
+            rhs_evaluations: 0,
+            rejected: 0,
+            error_ratio: None,
+        }
+    }
+}
+
+/// Variable-step Euler: accept when the step-doubling estimate is ≤ 1, propagate the two
+/// half steps, next h = h·clamp(0.9/sqrt(err), 0.2, 5) within [h_min, h_max].
+#[derive(Clone, Debug, PartialEq)]
+pub struct VariableEuler {
+    /// The step the controller wants next (kept across steps cut short by events).
+    pub proposed_ns: i64,
+    pub tolerance: Tolerance,
+    pub min_step_ns: i64,
+    pub max_step_ns: i64,
+}
+
+fn step_factor(error_ratio: f64) -> f64 {
+    if error_ratio == 0.0 { 5.0 } else { (0.9 / error_ratio.sqrt()).clamp(0.2, 5.0) }
+}
+
+impl VariableEuler {
+    pub fn step<S: OdeState, D: Dynamics<S>>(
+        &mut self,
+        dynamics: &D,
+        t_ns: i64,
+        x: &S,
+        f0: &S,
+        limit_ns: i64,
+    ) -> Result<Step<S>, StepError> {
+        let mut duration_ns = self.proposed_ns.min(limit_ns);
+        let mut rhs_evaluations = 0;
+        let mut rejected = 0;
+        loop {
+            let cut_by_event = duration_ns < self.proposed_ns;
+            let (full, doubled, evals) = doubled(dynamics, x, f0, duration_ns);
+            rhs_evaluations += evals;
+            let error_ratio = self.tolerance.error_ratio(&full, &doubled, x);
+            let factor = step_factor(error_ratio);
+            if error_ratio <= 1.0 {
+                if !cut_by_event {
+                    let next = (duration_ns as f64 * factor) as i64;
+                    self.proposed_ns = next.clamp(self.min_step_ns, self.max_step_ns);
+                }
+                return Ok(Step {
+                    state: doubled,
+                    duration_ns,
+                    rhs_evaluations,
+                    rejected,
+                    error_ratio: Some(error_ratio),
+                });
+            }
+            rejected += 1;
+            let wanted_ns = (duration_ns as f64 * factor) as i64;
+            if wanted_ns < self.min_step_ns || wanted_ns < 1 {
+                return Err(StepError::Underflow {
+                    time_s: seconds(t_ns),
+                    wanted_s: seconds(wanted_ns),
+                    min_s: seconds(self.min_step_ns),
+                });
+            }
+            self.proposed_ns = wanted_ns;
+            duration_ns = wanted_ns;
+        }
+    }
+}

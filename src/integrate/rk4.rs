@@ -1,0 +1,38 @@
+//! Classical fourth-order Runge–Kutta on a fixed global grid: not one of the paper's
+//! methods, but the high-accuracy reference that `descent compare` measures Euler against.
+
+use super::{Dynamics, OdeState, Step, next_grid_point, seconds};
+
+/// One RK4 step of `duration_ns` from `x` with f(x) = `f0` (three more calls).
+pub(crate) fn rk4<S: OdeState, D: Dynamics<S>>(dynamics: &D, x: &S, f0: &S, duration_ns: i64) -> S {
+    let h = seconds(duration_ns);
+    let k2 = dynamics.rates(&x.add_scaled(f0, 0.5 * h));
+    let k3 = dynamics.rates(&x.add_scaled(&k2, 0.5 * h));
+    let k4 = dynamics.rates(&x.add_scaled(&k3, h));
+    x.add_scaled(f0, h / 6.0).add_scaled(&k2, h / 3.0).add_scaled(&k3, h / 3.0).add_scaled(&k4, h / 6.0)
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rk4 {
+    pub step_ns: i64,
+}
+
+impl Rk4 {
+    pub fn step<S: OdeState, D: Dynamics<S>>(
+        &self,
+        dynamics: &D,
+        t_ns: i64,
+        x: &S,
+        f0: &S,
+        limit_ns: i64,
+    ) -> Step<S> {
+        let duration_ns = (next_grid_point(t_ns, self.step_ns) - t_ns).min(limit_ns);
+        Step {
+            state: rk4(dynamics, x, f0, duration_ns),
+            duration_ns,
+            rhs_evaluations: 3,
+            rejected: 0,
+            error_ratio: None,
+        }
+    }
+}

@@ -1,0 +1,8 @@
+//! `descent`: a mission-rehearsal console for a Mars lander's attitude-controlled descent.
+//!
+//! The physics and the control law follow Bakry (Aerospace MAI Journal 29(2), 2022) as
+//! restated in MODEL.md. The core (`model`, `control`, `integrate`, `analysis`, `sim`) is
+//! pure and deterministic; `record`, `run` and `tui` are the drivers around it.
+
+pub mod integrate;
+pub mod model;
