@@ -4,5 +4,15 @@
 //! restated in MODEL.md. The core (`model`, `control`, `integrate`, `analysis`, `sim`) is
 //! pure and deterministic; `record`, `run` and `tui` are the drivers around it.
 
+#![warn(clippy::unwrap_used, clippy::expect_used)]
+#![cfg_attr(test, allow(clippy::unwrap_used, clippy::expect_used))]
+
+pub mod analysis;
+pub mod cli;
+pub mod control;
 pub mod integrate;
 pub mod model;
+pub mod record;
+pub mod run;
+pub mod scenario;
+pub mod sim;

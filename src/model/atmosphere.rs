@@ -136,13 +136,13 @@ impl AtmosphereTable {
             if density <= 0.0 {
                 return Err(TableError::at(line, format!("density {density} must be > 0")));
             }
-            if let Some(&previous) = altitudes_m.last() {
-                if altitude <= previous {
-                    return Err(TableError::at(
-                        line,
-                        format!("altitudes must increase strictly: {altitude} follows {previous}"),
-                    ));
-                }
+            if let Some(&previous) = altitudes_m.last()
+                && altitude <= previous
+            {
+                return Err(TableError::at(
+                    line,
+                    format!("altitudes must increase strictly: {altitude} follows {previous}"),
+                ));
             }
             if let Some(col) = temperature_col {
                 let temperature = number(col, "temperature")?;

@@ -1,0 +1,106 @@
+//! The command line (clap derive): subcommands and their flags, no logic.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+pub const EXIT_CODES: &str = "\
+Exit codes:
+  0    run completed and criteria met
+  1    run completed, criteria not met (including ending at the ground or the time limit)
+  2    something was wrong before the run started (usage, scenario, an unwritable output path)
+  3    the run failed while running (divergence, I/O)
+  130  interrupted (Ctrl-C / SIGINT / SIGTERM)";
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "descent",
+    version,
+    about = "Mission-rehearsal console for a Mars lander's attitude-controlled descent (Bakry 2022)",
+    long_about = "Flies a capsule's entry from 100 km to parachute deploy: spatial angle of attack and roll \
+rate under aerodynamic and mass asymmetry, controlled by an approximately optimal discrete law through \
+small pulsed jets. Without a subcommand, opens the console on the built-in `bakry2022` scenario.",
+    after_help = EXIT_CODES
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Fly a scenario in the interactive console (headless when stdout is not a terminal)
+    #[command(after_help = EXIT_CODES)]
+    Run(RunArgs),
+    /// Run a scenario headless as fast as possible and print its summary
+    #[command(after_help = EXIT_CODES)]
+    Sim(SimArgs),
+    /// Validate a scenario and print its resolved parameters
+    #[command(after_help = EXIT_CODES)]
+    Check(CheckArgs),
+    /// Compare fixed- and variable-step Euler against a high-accuracy reference solution
+    #[command(after_help = EXIT_CODES)]
+    Compare(CompareArgs),
+    /// List the built-in scenarios
+    Scenarios,
+}
+
+/// A scenario and its overrides.
+#[derive(Debug, Args, Clone)]
+pub struct ScenarioArgs {
+    /// A scenario file (an existing path or a name ending in .toml) or a built-in scenario's name
+    #[arg(value_name = "SCENARIO")]
+    pub scenario: String,
+    /// Override any scenario key, e.g. --set integrator.method=variable (repeatable)
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+/// Output of a headless run.
+#[derive(Debug, Args, Clone, Default)]
+pub struct OutputArgs {
+    /// Print the summary as one JSON object
+    #[arg(long)]
+    pub json: bool,
+    /// Write the time series as CSV to PATH
+    #[arg(long, value_name = "PATH")]
+    pub csv: Option<PathBuf>,
+    /// Print nothing but errors
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct SimArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// A scenario file or built-in name (default: bakry2022)
+    #[arg(value_name = "SCENARIO", default_value = crate::scenario::builtin::DEFAULT)]
+    pub scenario: String,
+    /// Override any scenario key (repeatable)
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Print the rows as a JSON array
+    #[arg(long)]
+    pub json: bool,
+}

@@ -1,0 +1,47 @@
+//! Recorders: observers that keep what a run reports — CSV time series, an in-memory
+//! copy for tests, and (feature `rerun`) a Rerun recording. Each is told when the run is
+//! over so it can flush; a recorder's I/O error is reported once, at the end.
+
+pub mod csv;
+pub mod memory;
+
+pub use self::csv::CsvRecorder;
+pub use memory::MemoryRecorder;
+
+use crate::sim::{Observer, Summary};
+
+/// An observer that writes somewhere and must be closed.
+pub trait Recorder: Observer {
+    /// Writes what is buffered and closes the output; called once, after the run.
+    fn finish(&mut self, summary: &Summary) -> std::io::Result<()>;
+}
+
+/// Formats a float in the shortest form that reads back to the same bits.
+pub fn shortest(value: f64) -> String {
+    if value.is_finite() {
+        let mut buffer = ryu::Buffer::new();
+        let text = buffer.format_finite(value);
+        text.strip_suffix(".0").unwrap_or(text).to_string()
+    } else if value.is_nan() {
+        "NaN".to_string()
+    } else if value > 0.0 {
+        "inf".to_string()
+    } else {
+        "-inf".to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::shortest;
+
+    #[test]
+    fn shortest_round_trips() {
+        for value in [0.0, -0.0, 1.0, 0.1, 1e-300, 6.02e23, std::f64::consts::PI, -3.5e-8, 123456.789] {
+            let text = shortest(value);
+            assert_eq!(text.parse::<f64>().unwrap().to_bits(), value.to_bits(), "{text}");
+        }
+        assert_eq!(shortest(2.0), "2");
+        assert_eq!(shortest(0.25), "0.25");
+    }
+}

@@ -1,0 +1,95 @@
+//! `descent sim`: a scenario run headless as fast as possible, with a progress bar on a
+//! terminal, recorders for the outputs asked for, and the summary at the end.
+
+use anyhow::Context;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use super::{Failure, Outcome, interrupt, report};
+use crate::cli::OutputArgs;
+use crate::integrate::ticks;
+use crate::record::{CsvRecorder, Recorder};
+use crate::scenario::Scenario;
+use crate::sim::Sim;
+
+/// Simulated time between two looks at the interrupt flag and the progress bar.
+const CHUNK_S: f64 = 0.05;
+
+/// `descent` with no arguments: the built-in default scenario.
+pub fn run_default() -> Result<Outcome, Failure> {
+    let scenario = super::load_scenario(crate::scenario::builtin::DEFAULT, &[])?;
+    run(scenario, &OutputArgs::default())
+}
+
+/// Runs `scenario` to its end and reports as `output` asks.
+pub fn run(scenario: Scenario, output: &OutputArgs) -> Result<Outcome, Failure> {
+    let mut recorders = open_recorders(output)?;
+    interrupt::install();
+    let mut sim = Sim::new(scenario);
+    let progress = progress_bar(&sim, output);
+    let chunk_ns = ticks(CHUNK_S);
+    while sim.is_running() {
+        let target = sim.t_ns().saturating_add(chunk_ns);
+        sim.advance_to(target, &mut recorders);
+        if sim.is_running() && interrupt::requested() {
+            sim.interrupt(&mut recorders);
+        }
+        progress.set_position(altitude_progress(&sim));
+    }
+    progress.finish_and_clear();
+
+    let summary = sim.summary();
+    for recorder in &mut recorders {
+        recorder
+            .finish(&summary)
+            .map_err(|e| Failure::running(anyhow::Error::new(e).context("writing output")))?;
+    }
+    if !output.quiet {
+        if output.json {
+            let text = serde_json::to_string_pretty(&summary)
+                .context("formatting the summary")
+                .map_err(Failure::running)?;
+            println!("{text}");
+        } else {
+            print!("{}", report::summary_text(&summary));
+        }
+    }
+    let outcome = Outcome::of_run(sim.status(), &summary)?;
+    if outcome == Outcome::Interrupted && !output.quiet {
+        eprintln!("descent: interrupted at t = {:.3} s; outputs written up to there", summary.end_time_s);
+    }
+    Ok(outcome)
+}
+
+/// Opens every output before the run, so an unwritable path fails fast (exit 2).
+fn open_recorders(output: &OutputArgs) -> Result<Vec<Box<dyn Recorder>>, Failure> {
+    let mut recorders: Vec<Box<dyn Recorder>> = Vec::new();
+    if let Some(path) = &output.csv {
+        let csv = CsvRecorder::create(path)
+            .with_context(|| format!("cannot write CSV to {}", path.display()))
+            .map_err(Failure::setup)?;
+        recorders.push(Box::new(csv));
+    }
+    Ok(recorders)
+}
+
+fn progress_bar(sim: &Sim, output: &OutputArgs) -> ProgressBar {
+    if output.quiet || !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(1000);
+    let style = ProgressStyle::with_template(
+        "{spinner} {msg} [{bar:40}] {percent:>3}% of the descent, {elapsed} elapsed",
+    )
+    .unwrap_or_else(|_| ProgressStyle::default_bar());
+    bar.set_style(style);
+    bar.set_message(sim.scenario().name.clone());
+    bar
+}
+
+/// How far down the descent is, in thousandths of the way to the end altitude.
+fn altitude_progress(sim: &Sim) -> u64 {
+    let start = sim.scenario().entry.altitude_m;
+    let end = sim.scenario().end.parachute_altitude_m;
+    let fraction = (start - sim.state().altitude_m) / (start - end);
+    (fraction.clamp(0.0, 1.0) * 1000.0) as u64
+}

@@ -1,0 +1,99 @@
+//! The drivers: thin loops around the core for each subcommand, and the mapping of
+//! their outcomes to exit codes.
+
+pub mod check;
+pub mod compare;
+pub mod headless;
+pub mod interrupt;
+pub mod report;
+
+use crate::cli::{Cli, Command};
+use crate::scenario::{Override, Scenario};
+use crate::sim::{EndReason, Status, Summary};
+
+/// How a command ended, for the exit code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outcome {
+    /// Nothing to judge (listing, checking, comparing).
+    Done,
+    /// A run ended; criteria met or not.
+    Criteria {
+        met: bool,
+    },
+    Interrupted,
+}
+
+impl Outcome {
+    pub fn exit_code(self) -> u8 {
+        match self {
+            Outcome::Done | Outcome::Criteria { met: true } => 0,
+            Outcome::Criteria { met: false } => 1,
+            Outcome::Interrupted => 130,
+        }
+    }
+
+    /// The outcome of a finished simulation, or the failure it ended in.
+    pub fn of_run(status: &Status, summary: &Summary) -> Result<Self, Failure> {
+        match status {
+            Status::Ended(EndReason::Interrupted) => Ok(Outcome::Interrupted),
+            Status::Ended(_) => Ok(Outcome::Criteria { met: summary.criteria_met }),
+            Status::Failed(e) => Err(Failure::running(anyhow::anyhow!("run failed: {e}"))),
+            Status::Running => Err(Failure::running(anyhow::anyhow!("the run did not finish"))),
+        }
+    }
+}
+
+/// An error and the exit code it maps to.
+#[derive(Debug)]
+pub struct Failure {
+    pub error: anyhow::Error,
+    pub exit_code: u8,
+}
+
+impl Failure {
+    /// Something wrong before the run started (exit 2).
+    pub fn setup(error: impl Into<anyhow::Error>) -> Self {
+        Self { error: error.into(), exit_code: 2 }
+    }
+
+    /// The run failed while running (exit 3).
+    pub fn running(error: impl Into<anyhow::Error>) -> Self {
+        Self { error: error.into(), exit_code: 3 }
+    }
+}
+
+pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
+    match cli.command {
+        None => headless::run_default(),
+        Some(Command::Run(args)) => {
+            let scenario = load_scenario(&args.scenario, &args.set)?;
+            headless::run(scenario, &args.output)
+        }
+        Some(Command::Sim(args)) => {
+            let scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
+            headless::run(scenario, &args.output)
+        }
+        Some(Command::Check(args)) => {
+            let scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
+            print!("{}", check::describe(&scenario));
+            Ok(Outcome::Done)
+        }
+        Some(Command::Compare(args)) => {
+            let scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
+            compare::run(&scenario, args.json)
+        }
+        Some(Command::Scenarios) => {
+            print!("{}", report::scenario_list());
+            Ok(Outcome::Done)
+        }
+    }
+}
+
+/// Loads a scenario argument with its `--set` overrides (errors exit 2).
+pub fn load_scenario(argument: &str, set: &[String]) -> Result<Scenario, Failure> {
+    let overrides = set
+        .iter()
+        .map(|text| Override::parse(text).map_err(|e| Failure::setup(anyhow::anyhow!("--set {e}"))))
+        .collect::<Result<Vec<_>, _>>()?;
+    crate::scenario::load(argument, &overrides).map_err(Failure::setup)
+}

@@ -1,0 +1,81 @@
+//! The shipped scenarios and atmosphere tables, embedded in the binary so that a scenario
+//! name works from any folder.
+
+/// A shipped scenario.
+pub struct Builtin {
+    pub name: &'static str,
+    pub text: &'static str,
+}
+
+/// The default scenario of `descent` and `descent run`.
+pub const DEFAULT: &str = "bakry2022";
+
+pub const SCENARIOS: &[Builtin] = &[
+    Builtin { name: "bakry2022", text: include_str!("../../scenarios/bakry2022.toml") },
+    Builtin { name: "bakry2022-blunt", text: include_str!("../../scenarios/bakry2022-blunt.toml") },
+    Builtin {
+        name: "bakry2022-jet-failure",
+        text: include_str!("../../scenarios/bakry2022-jet-failure.toml"),
+    },
+];
+
+/// Tables by their path relative to `scenarios/`.
+pub const TABLES: &[(&str, &str)] = &[(
+    "atmospheres/mars_gram_2010_nominal.csv",
+    include_str!("../../scenarios/atmospheres/mars_gram_2010_nominal.csv"),
+)];
+
+pub fn scenario(name: &str) -> Option<&'static Builtin> {
+    SCENARIOS.iter().find(|b| b.name == name)
+}
+
+/// The embedded table a built-in scenario names (`./` and `a/../` are normalised).
+pub fn table(relative: &str) -> Option<&'static str> {
+    let mut parts: Vec<&str> = Vec::new();
+    for part in relative.split('/') {
+        match part {
+            "" | "." => {}
+            ".." => {
+                parts.pop();
+            }
+            p => parts.push(p),
+        }
+    }
+    let normalised = parts.join("/");
+    TABLES.iter().find(|(path, _)| *path == normalised).map(|(_, text)| *text)
+}
+
+pub fn names() -> Vec<String> {
+    SCENARIOS.iter().map(|b| b.name.to_string()).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_shipped_file_is_embedded_under_its_own_name() {
+        let folder = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios");
+        let mut on_disk: Vec<String> = std::fs::read_dir(folder)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter_map(|n| n.strip_suffix(".toml").map(str::to_string))
+            .collect();
+        on_disk.sort();
+        let mut embedded = names();
+        embedded.sort();
+        assert_eq!(on_disk, embedded);
+        for b in SCENARIOS {
+            let file = std::fs::read_to_string(format!("{folder}/{}.toml", b.name)).unwrap();
+            assert_eq!(file, b.text);
+        }
+    }
+
+    #[test]
+    fn tables_resolve_with_normalised_paths() {
+        assert!(table("atmospheres/mars_gram_2010_nominal.csv").is_some());
+        assert!(table("./atmospheres/../atmospheres/mars_gram_2010_nominal.csv").is_some());
+        assert!(table("nope.csv").is_none());
+    }
+}

@@ -1,0 +1,243 @@
+use super::*;
+use crate::control::Channel;
+use crate::integrate::ticks;
+use crate::record::MemoryRecorder;
+use crate::scenario::{Override, load};
+
+fn scenario(sets: &[&str]) -> Scenario {
+    let overrides: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
+    load("bakry2022", &overrides).unwrap()
+}
+
+fn fly(sets: &[&str]) -> (Sim, MemoryRecorder) {
+    let mut sim = Sim::new(scenario(sets));
+    let mut memory = MemoryRecorder::default();
+    sim.run(&mut memory);
+    (sim, memory)
+}
+
+/// The first sample time at which `value` is below `threshold` in magnitude.
+fn first_below(memory: &MemoryRecorder, threshold: f64, value: impl Fn(&Sample) -> f64) -> Option<f64> {
+    memory.samples.iter().find(|s| value(s).abs() < threshold).map(Sample::time_s)
+}
+
+#[test]
+fn paper_claim_ideal_law_brings_alpha_and_omega_below_001_within_80_s() {
+    let (sim, _) = fly(&["thrusters.mode=ideal"]);
+    let summary = sim.summary();
+    assert_eq!(summary.end_reason, "parachute");
+    let alpha = summary.alpha_first_below_s.expect("alpha converges");
+    let omega = summary.omega_x_first_below_s.expect("omega_x converges");
+    assert!(alpha < 80.0, "alpha first below 0.01 at {alpha} s");
+    assert!(omega < 80.0, "omega_x first below 0.01 at {omega} s");
+}
+
+#[test]
+fn paper_claim_averaged_prediction_converges_sooner_than_the_simulated_motion() {
+    let (sim, memory) = fly(&["thrusters.mode=ideal", "output.sample_every_s=0"]);
+    let simulated = sim.summary().alpha_first_below_s.unwrap();
+    let averaged = first_below(&memory, 0.01, |s| s.alpha_avg_rad).unwrap();
+    assert!(averaged < simulated, "averaged {averaged} s vs simulated {simulated} s");
+    // With a fixed step the running product equals the closed form α0·λ^n exactly (to rounding).
+    let lambda = crate::analysis::lambda(4e-4, 200.0, 1e-3);
+    for s in memory.samples.iter().step_by(997) {
+        let closed = crate::analysis::closed_form(0.32, lambda, s.step);
+        assert!(
+            (s.alpha_avg_rad - closed).abs() <= 1e-12,
+            "step {}: {} vs {closed}",
+            s.step,
+            s.alpha_avg_rad
+        );
+    }
+}
+
+#[test]
+fn paper_claim_without_the_law_alpha_is_not_reduced() {
+    let (sim, memory) = fly(&["thrusters.mode=ideal", "control.law=off"]);
+    let summary = sim.summary();
+    assert_eq!(summary.alpha_first_below_s, None);
+    let over_first_80_s = memory.samples.iter().filter(|s| s.time_s() <= 80.0);
+    let smallest = over_first_80_s.map(|s| s.state.alpha_rad).fold(f64::INFINITY, f64::min);
+    assert!(smallest > 0.25, "alpha fell to {smallest} with no control");
+    assert_eq!(summary.alpha_avg_end_rad, 0.32, "the averaged loop has K = 0 without the law");
+    assert_eq!(summary.propellant_kg, 0.0);
+}
+
+#[test]
+fn pulsed_law_also_converges_and_the_ledger_balances() {
+    let (sim, _) = fly(&[]);
+    let summary = sim.summary();
+    assert!(summary.alpha_first_below_s.unwrap() < 80.0);
+    assert!(summary.omega_x_first_below_s.unwrap() < 80.0);
+    let thrusters = sim.scenario().thrusters;
+    for channel in Channel::ALL {
+        let ledger = &sim.pulse_channels()[channel.index()];
+        let balance = ledger.fired_n_m_s + ledger.dropped_n_m_s + ledger.remainder_n_m_s;
+        assert!((ledger.commanded_n_m_s - balance).abs() < 1e-9, "{channel:?}: {ledger:?}");
+        // What the jets actually fired equals what the modulator planned.
+        let on = |polarity| seconds(sim.jets().get(channel.jet(polarity)).on_ns);
+        let delivered = (on(Polarity::Plus) - on(Polarity::Minus)) * thrusters.pair(channel).authority_n_m();
+        assert!(
+            (delivered - ledger.fired_n_m_s).abs() < 1e-9,
+            "{channel:?}: {delivered} vs {}",
+            ledger.fired_n_m_s
+        );
+    }
+    assert!(summary.pulses.values().sum::<u64>() > 100);
+}
+
+#[test]
+fn steps_land_exactly_on_jet_edges_and_control_boundaries() {
+    for method in ["fixed", "variable"] {
+        let method_set = format!("integrator.method={method}");
+        let (sim, memory) = fly(&[&method_set, "output.sample_every_s=0", "end.max_time_s=30"]);
+        let step_ends: std::collections::HashSet<i64> = memory.samples.iter().map(|s| s.t_ns).collect();
+        assert!(!memory.edges.is_empty());
+        for edge in &memory.edges {
+            assert!(step_ends.contains(&edge.t_ns), "{method}: edge at {} is not a step end", edge.t_ns);
+        }
+        let period = sim.scenario().control.period_ns;
+        for k in 0..(sim.t_ns() / period) {
+            assert!(step_ends.contains(&(k * period)), "{method}: period boundary {k} is not a step end");
+        }
+        for firing in &memory.firings {
+            assert!(
+                step_ends.contains(&(firing.t_ns + firing.duration_ns.unwrap())),
+                "{method}: pulse end not landed"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_parachute_crossing_is_located_within_a_millimetre() {
+    for sets in [vec![], vec!["integrator.method=variable"], vec!["integrator.step_s=0.01"]] {
+        let (sim, _) = fly(&sets);
+        let summary = sim.summary();
+        assert_eq!(summary.end_reason, "parachute", "{sets:?}");
+        assert!((summary.end_altitude_m - 10_000.0).abs() <= 1e-3, "{sets:?}: {}", summary.end_altitude_m);
+    }
+}
+
+#[test]
+fn a_failed_jet_never_fires_and_a_stuck_jet_fires_until_restored() {
+    let mut s = scenario(&[]);
+    s.events = vec![
+        crate::scenario::Event {
+            at_ns: ticks(20.0),
+            action: EventAction::FailOff(JetId::RollMinus),
+            file_index: 0,
+        },
+        crate::scenario::Event {
+            at_ns: ticks(30.0),
+            action: EventAction::StuckOn(JetId::TransversePlus),
+            file_index: 1,
+        },
+        crate::scenario::Event {
+            at_ns: ticks(32.5),
+            action: EventAction::Restore(JetId::TransversePlus),
+            file_index: 2,
+        },
+    ];
+    let mut sim = Sim::new(s);
+    let mut memory = MemoryRecorder::default();
+    sim.advance_to(ticks(20.0), &mut memory);
+    let roll_minus_at_failure = *sim.jets().get(JetId::RollMinus);
+    sim.run(&mut memory);
+    let roll_minus = sim.jets().get(JetId::RollMinus);
+    assert_eq!(roll_minus.pulses, roll_minus_at_failure.pulses, "no firing after the failure");
+    assert!(memory.firings.iter().all(|f| f.jet != JetId::RollMinus || f.t_ns < ticks(20.0)));
+    // Stuck on from 30 s to 32.5 s: on the whole time, whatever the law commanded.
+    let edges: Vec<&JetEdge> = memory.edges.iter().filter(|e| e.jet == JetId::TransversePlus).collect();
+    let on_at_30 = edges.iter().rev().find(|e| e.t_ns <= ticks(30.0)).unwrap();
+    assert!(on_at_30.on);
+    assert!(edges.iter().all(|e| !(e.t_ns > ticks(30.0) && e.t_ns < ticks(32.5))), "no edge while stuck");
+    let off = edges.iter().find(|e| e.t_ns >= ticks(32.5)).unwrap();
+    assert!(!off.on);
+    assert!(memory.log.iter().any(|l| l.text.contains("roll- failed off")));
+}
+
+#[test]
+fn the_same_scenario_gives_bit_identical_results() {
+    let (a, ma) = fly(&["end.max_time_s=60"]);
+    let (b, mb) = fly(&["end.max_time_s=60"]);
+    assert_eq!(serde_json::to_string(&a.summary()).unwrap(), serde_json::to_string(&b.summary()).unwrap());
+    assert_eq!(ma.samples, mb.samples);
+    assert_eq!(ma.edges, mb.edges);
+}
+
+#[test]
+fn advancing_in_uneven_chunks_gives_the_same_samples_as_one_run() {
+    for method in ["fixed", "variable"] {
+        let sets = [format!("integrator.method={method}"), "end.max_time_s=20".to_string()];
+        let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
+        let (whole, whole_memory) = fly(&sets);
+        let mut sim = Sim::new(scenario(&sets));
+        let mut memory = MemoryRecorder::default();
+        let mut target = 0;
+        let mut k = 0_i64;
+        while sim.is_running() {
+            // Targets that fall between steps, as a frame clock would give.
+            target += 1_234_567 + (k * 7_654_321) % 40_000_000;
+            k += 1;
+            sim.advance_to(target, &mut memory);
+        }
+        assert_eq!(memory.samples, whole_memory.samples, "{method}");
+        assert_eq!(sim.summary(), whole.summary(), "{method}");
+    }
+}
+
+#[test]
+fn commands_take_effect_at_the_boundary_and_are_journaled() {
+    let mut sim = Sim::new(scenario(&["end.max_time_s=40"]));
+    let mut memory = MemoryRecorder::default();
+    sim.advance_to(ticks(10.0) + 123, &mut memory);
+    let t = sim.t_ns();
+    assert!(t >= ticks(10.0) + 123);
+    sim.apply(Command::SetControl(ControlMode::Manual), &mut memory).unwrap();
+    sim.apply(Command::Fire { jet: JetId::RollPlus, duration_ns: ticks(0.05) }, &mut memory).unwrap();
+    assert!(sim.jets().get(JetId::RollPlus).is_on());
+    let set = Command::Set {
+        key: crate::scenario::KeyPath::parse("control.a_alpha").unwrap(),
+        value: toml::Value::Float(8.0),
+    };
+    sim.apply(set, &mut memory).unwrap();
+    assert_eq!(sim.scenario().control.weights.a_alpha, 8.0);
+    let frozen = Command::Set {
+        key: crate::scenario::KeyPath::parse("entry.alpha_rad").unwrap(),
+        value: toml::Value::Float(0.1),
+    };
+    assert!(sim.apply(frozen, &mut memory).is_err());
+    assert_eq!(sim.journal().len(), 3);
+    assert!(sim.journal().iter().all(|entry| entry.t_ns == t));
+    sim.run(&mut memory);
+    assert!(sim.apply(Command::Mark { note: "late".into() }, &mut memory).is_err());
+}
+
+#[test]
+fn manual_pulses_are_refused_outside_manual_mode() {
+    let mut sim = Sim::new(scenario(&[]));
+    let err = sim.apply(Command::Fire { jet: JetId::RollPlus, duration_ns: 1000 }, &mut ()).unwrap_err();
+    assert!(matches!(err, CommandError::NotManual));
+}
+
+#[test]
+fn interrupting_ends_the_run_with_a_final_sample() {
+    let mut sim = Sim::new(scenario(&[]));
+    let mut memory = MemoryRecorder::default();
+    sim.advance_to(ticks(5.0), &mut memory);
+    sim.interrupt(&mut memory);
+    assert_eq!(*sim.status(), Status::Ended(EndReason::Interrupted));
+    assert_eq!(memory.samples.last().unwrap().t_ns, sim.t_ns());
+    assert!(!sim.summary().criteria_met);
+}
+
+#[test]
+fn a_diverging_run_fails_with_a_clear_error() {
+    // ε so large that h = 1 ms is far beyond the Euler stability limit 2/(εK).
+    let (sim, _) = fly(&["thrusters.mode=ideal", "asymmetry.epsilon=1000"]);
+    match sim.status() {
+        Status::Failed(e) => assert!(!e.to_string().is_empty()),
+        other => panic!("expected a failure, got {other:?}"),
+    }
+}
