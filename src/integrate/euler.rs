@@ -9,6 +9,42 @@ pub(crate) fn euler<S: OdeState>(x: &S, f0: &S, duration_ns: i64) -> S {
     x.add_scaled(f0, seconds(duration_ns))
 }
 
+/// The next point of the grid n·step after `t_ns`, remembered so the common case (the
+/// previous step ended on the grid) costs an addition, not a division.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct GridCursor {
+    step_ns: i64,
+    step_s: f64,
+    next_ns: i64,
+}
+
+impl GridCursor {
+    pub(crate) fn new(step_ns: i64) -> Self {
+        Self { step_ns, step_s: seconds(step_ns), next_ns: step_ns }
+    }
+
+    /// The end of the grid interval holding `t_ns`.
+    #[inline(always)]
+    pub(crate) fn next_after(&mut self, t_ns: i64) -> i64 {
+        if t_ns == self.next_ns {
+            self.next_ns += self.step_ns;
+        } else if !(self.next_ns - self.step_ns..self.next_ns).contains(&t_ns) {
+            self.next_ns = next_grid_point(t_ns, self.step_ns);
+        }
+        self.next_ns
+    }
+
+    pub(crate) fn step_ns(&self) -> i64 {
+        self.step_ns
+    }
+
+    /// Seconds of a duration, exact and free for a whole grid step.
+    #[inline(always)]
+    pub(crate) fn seconds_of(&self, duration_ns: i64) -> f64 {
+        if duration_ns == self.step_ns { self.step_s } else { seconds(duration_ns) }
+    }
+}
+
 /// One step of h and two of h/2 from `x` (f0 = f(x) reused): (full, doubled, extra calls).
 #[inline]
 pub(crate) fn doubled<S: OdeState, D: Dynamics<S>>(
@@ -30,15 +66,26 @@ pub(crate) fn doubled<S: OdeState, D: Dynamics<S>>(
 /// next grid point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FixedEuler {
-    pub step_ns: i64,
+    grid: GridCursor,
 }
 
 impl FixedEuler {
-    pub fn step<S: OdeState>(&self, t_ns: i64, x: &S, f0: &S, limit_ns: i64) -> Step<S> {
-        let duration_ns = (next_grid_point(t_ns, self.step_ns) - t_ns).min(limit_ns);
+    pub fn new(step_ns: i64) -> Self {
+        Self { grid: GridCursor::new(step_ns) }
+    }
+
+    pub fn step_ns(&self) -> i64 {
+        self.grid.step_ns()
+    }
+
+    #[inline(always)]
+    pub fn step<S: OdeState>(&mut self, t_ns: i64, x: &S, f0: &S, limit_ns: i64) -> Step<S> {
+        let duration_ns = (self.grid.next_after(t_ns) - t_ns).min(limit_ns);
+        let duration_s = self.grid.seconds_of(duration_ns);
         Step {
-            state: euler(x, f0, duration_ns),
+            state: x.add_scaled(f0, duration_s),
             duration_ns,
+            duration_s,
             rhs_evaluations: 0,
             rejected: 0,
             error_ratio: None,
@@ -87,6 +134,7 @@ impl VariableEuler {
                 return Ok(Step {
                     state: doubled,
                     duration_ns,
+                    duration_s: seconds(duration_ns),
                     rhs_evaluations,
                     rejected,
                     error_ratio: Some(error_ratio),

@@ -17,7 +17,8 @@ pub const TICKS_PER_SECOND: i64 = 1_000_000_000;
 /// Seconds of a tick count.
 #[inline]
 pub fn seconds(ticks: i64) -> f64 {
-    ticks as f64 * 1e-9
+    // Division by 1e9 (not multiplication by 1e-9) is correctly rounded: 10^12 ns is 1000 s.
+    ticks as f64 / 1e9
 }
 
 /// The nearest tick count of a duration in seconds (saturating for absurd values).
@@ -102,6 +103,8 @@ impl Tolerance {
 pub struct Step<S> {
     pub state: S,
     pub duration_ns: i64,
+    /// The same duration in seconds, as the step used it.
+    pub duration_s: f64,
     /// Right-hand-side calls made by this step beyond the f(x0) the caller supplied.
     pub rhs_evaluations: u64,
     pub rejected: u64,
@@ -129,6 +132,7 @@ pub enum Stepper {
 impl Stepper {
     /// Takes one step from `x` at `t_ns` with f(x) = `f0`, never longer than `limit_ns`
     /// (the distance to the next event, ≥ 1).
+    #[inline(always)]
     pub fn step<S: OdeState, D: Dynamics<S>>(
         &mut self,
         dynamics: &D,
@@ -176,9 +180,9 @@ impl Stepper {
     /// The step the next call will try (before any limit), in seconds.
     pub fn current_step_s(&self) -> f64 {
         match self {
-            Stepper::Fixed(s) => seconds(s.step_ns),
+            Stepper::Fixed(s) => seconds(s.step_ns()),
             Stepper::Variable(s) => seconds(s.proposed_ns),
-            Stepper::Rk4(s) => seconds(s.step_ns),
+            Stepper::Rk4(s) => seconds(s.step_ns()),
         }
     }
 }

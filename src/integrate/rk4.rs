@@ -1,7 +1,8 @@
 //! Classical fourth-order Runge–Kutta on a fixed global grid: not one of the paper's
 //! methods, but the high-accuracy reference that `descent compare` measures Euler against.
 
-use super::{Dynamics, OdeState, Step, next_grid_point, seconds};
+use super::euler::GridCursor;
+use super::{Dynamics, OdeState, Step, seconds};
 
 /// One RK4 step of `duration_ns` from `x` with f(x) = `f0` (three more calls).
 pub(crate) fn rk4<S: OdeState, D: Dynamics<S>>(dynamics: &D, x: &S, f0: &S, duration_ns: i64) -> S {
@@ -14,22 +15,31 @@ pub(crate) fn rk4<S: OdeState, D: Dynamics<S>>(dynamics: &D, x: &S, f0: &S, dura
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Rk4 {
-    pub step_ns: i64,
+    grid: GridCursor,
 }
 
 impl Rk4 {
+    pub fn new(step_ns: i64) -> Self {
+        Self { grid: GridCursor::new(step_ns) }
+    }
+
+    pub fn step_ns(&self) -> i64 {
+        self.grid.step_ns()
+    }
+
     pub fn step<S: OdeState, D: Dynamics<S>>(
-        &self,
+        &mut self,
         dynamics: &D,
         t_ns: i64,
         x: &S,
         f0: &S,
         limit_ns: i64,
     ) -> Step<S> {
-        let duration_ns = (next_grid_point(t_ns, self.step_ns) - t_ns).min(limit_ns);
+        let duration_ns = (self.grid.next_after(t_ns) - t_ns).min(limit_ns);
         Step {
             state: rk4(dynamics, x, f0, duration_ns),
             duration_ns,
+            duration_s: seconds(duration_ns),
             rhs_evaluations: 3,
             rejected: 0,
             error_ratio: None,

@@ -33,8 +33,7 @@ fn fixed_euler_is_first_order() {
     let errors: Vec<f64> = [1_000_000, 500_000, 250_000]
         .iter()
         .map(|&h| {
-            let (x, _, _) =
-                integrate_to(&mut Stepper::Fixed(FixedEuler { step_ns: h }), &f, TICKS_PER_SECOND);
+            let (x, _, _) = integrate_to(&mut Stepper::Fixed(FixedEuler::new(h)), &f, TICKS_PER_SECOND);
             (x[0] - exact).abs()
         })
         .collect();
@@ -50,12 +49,9 @@ fn fixed_euler_is_first_order() {
 fn rk4_is_fourth_order() {
     let f = decay(1.0);
     let exact = (-1.0_f64).exp();
-    let e1 = (integrate_to(&mut Stepper::Rk4(Rk4 { step_ns: 100_000_000 }), &f, TICKS_PER_SECOND).0[0]
-        - exact)
-        .abs();
-    let e2 = (integrate_to(&mut Stepper::Rk4(Rk4 { step_ns: 50_000_000 }), &f, TICKS_PER_SECOND).0[0]
-        - exact)
-        .abs();
+    let e1 =
+        (integrate_to(&mut Stepper::Rk4(Rk4::new(100_000_000)), &f, TICKS_PER_SECOND).0[0] - exact).abs();
+    let e2 = (integrate_to(&mut Stepper::Rk4(Rk4::new(50_000_000)), &f, TICKS_PER_SECOND).0[0] - exact).abs();
     assert!(((e1 / e2).log2() - 4.0).abs() < 0.1, "{e1} {e2}");
 }
 
@@ -141,7 +137,7 @@ proptest! {
         events.sort_unstable();
         events.dedup();
         let f = decay(0.3);
-        let mut stepper = if variable_method { variable(1e-5) } else { Stepper::Fixed(FixedEuler { step_ns: step_us * 1000 }) };
+        let mut stepper = if variable_method { variable(1e-5) } else { Stepper::Fixed(FixedEuler::new(step_us * 1000)) };
         let (mut t, mut x) = (0_i64, [1.0]);
         for &event in &events {
             while t < event {

@@ -22,7 +22,7 @@ impl Atmosphere {
     /// Density at `altitude_m` (kg/m³). Outside a table's range the end segment is
     /// extended; the simulation checks the range after every step and stops with an error
     /// instead of using such a value.
-    #[inline]
+    #[inline(always)]
     pub fn density_kg_m3(&self, altitude_m: f64) -> f64 {
         match self {
             Atmosphere::Table(table) => table.density_kg_m3(altitude_m),
@@ -93,8 +93,8 @@ pub struct AtmosphereTable {
     /// d(ln ρ)/dH on each segment, precomputed so a lookup costs one multiply-add and one exp.
     ln_density_slope: Vec<f64>,
     temperatures_k: Option<Vec<f64>>,
-    /// Set when the altitudes are evenly spaced, so a lookup needs no search.
-    uniform_spacing_m: Option<f64>,
+    /// Set (to 1/spacing) when the altitudes are evenly spaced, so a lookup needs no search.
+    inverse_uniform_spacing_per_m: Option<f64>,
 }
 
 impl AtmosphereTable {
@@ -175,7 +175,7 @@ impl AtmosphereTable {
             ln_density,
             ln_density_slope,
             temperatures_k,
-            uniform_spacing_m: uniform.then_some(first_spacing),
+            inverse_uniform_spacing_per_m: uniform.then_some(1.0 / first_spacing),
         }
     }
 
@@ -190,13 +190,14 @@ impl AtmosphereTable {
     }
 
     /// Index of the segment holding `altitude_m`, clamped to the end segments.
-    #[inline]
+    #[inline(always)]
     fn segment(&self, altitude_m: f64) -> usize {
         let last_segment = self.altitudes_m.len() - 2;
-        match self.uniform_spacing_m {
-            Some(spacing) => {
-                let index = ((altitude_m - self.altitudes_m[0]) / spacing).floor();
-                // `as usize` saturates: negative and NaN go to 0.
+        match self.inverse_uniform_spacing_per_m {
+            Some(inverse_spacing) => {
+                // `as usize` truncates, which is floor for the non-negative offsets inside
+                // the table, and saturates: below the table and NaN go to segment 0.
+                let index = (altitude_m - self.altitudes_m[0]) * inverse_spacing;
                 (index as usize).min(last_segment)
             }
             None => {
@@ -205,7 +206,7 @@ impl AtmosphereTable {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn density_kg_m3(&self, altitude_m: f64) -> f64 {
         let i = self.segment(altitude_m);
         (self.ln_density[i] + self.ln_density_slope[i] * (altitude_m - self.altitudes_m[i])).exp()
@@ -253,7 +254,7 @@ mod tests {
     fn uniform_and_searched_lookups_agree() {
         let uniform = AtmosphereTable::from_csv(GRAM).unwrap();
         let mut searched = uniform.clone();
-        searched.uniform_spacing_m = None;
+        searched.inverse_uniform_spacing_per_m = None;
         for k in 0..4000 {
             let h = k as f64 * 50.0 + 0.37;
             assert_eq!(uniform.density_kg_m3(h), searched.density_kg_m3(h), "at {h}");

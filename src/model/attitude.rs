@@ -77,21 +77,40 @@ pub struct ControlRates {
     pub alpha_rad_s: f64,
 }
 
-/// Rates of the attitude part of the state (the other fields of the result are zero).
-#[inline]
-pub fn rates(
-    x: &State,
-    env: &Environment,
+/// The constants of equations (1), folded once per scenario.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AttitudeConstants {
     epsilon: f64,
-    amplitudes: &AsymmetryAmplitudes,
-    vehicle: &Vehicle,
-    control: ControlRates,
-) -> State {
-    let inertia_ratio = vehicle.inertia_ratio();
-    let roll = -epsilon * env.k_omega / inertia_ratio * (x.phase_rad + amplitudes.theta2_rad).sin()
+    /// ε/Ī_x.
+    epsilon_over_inertia_ratio: f64,
+    /// 1 − Ī_x.
+    phase_factor: f64,
+    theta1_rad: f64,
+    theta2_rad: f64,
+}
+
+impl AttitudeConstants {
+    pub fn new(epsilon: f64, inertia_ratio: f64, amplitudes: AsymmetryAmplitudes) -> Self {
+        Self {
+            epsilon,
+            epsilon_over_inertia_ratio: epsilon / inertia_ratio,
+            phase_factor: 1.0 - inertia_ratio,
+            theta1_rad: amplitudes.theta1_rad,
+            theta2_rad: amplitudes.theta2_rad,
+        }
+    }
+}
+
+/// Rates of the attitude part of the state (the other fields of the result are zero):
+///   dω_x/dt = −ε·k_ω/Ī_x·sin(θ + θ2) + ε·u_ω
+///   dα/dt   = −ε·k_α·cos(θ + θ1)     + ε·u_α
+///   dθ/dt   = (1 − Ī_x)·ω_x
+#[inline(always)]
+pub fn rates(x: &State, env: &Environment, c: &AttitudeConstants, control: ControlRates) -> State {
+    let roll = -c.epsilon_over_inertia_ratio * env.k_omega * (x.phase_rad + c.theta2_rad).sin()
         + control.roll_rad_s2;
-    let alpha = -epsilon * env.k_alpha * (x.phase_rad + amplitudes.theta1_rad).cos() + control.alpha_rad_s;
-    let phase = (1.0 - inertia_ratio) * x.roll_rate_rad_s;
+    let alpha = -c.epsilon * env.k_alpha * (x.phase_rad + c.theta1_rad).cos() + control.alpha_rad_s;
+    let phase = c.phase_factor * x.roll_rate_rad_s;
     State { roll_rate_rad_s: roll, alpha_rad: alpha, phase_rad: phase, ..State::default() }
 }
 

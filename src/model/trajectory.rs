@@ -45,12 +45,12 @@ impl Vehicle {
 
 /// (dV/dt, dγ/dt, dH/dt). Lift is zero and attitude does not feed back (the paper's model
 /// is uncoupled).
-#[inline]
-pub fn rates(x: &State, env: &Environment, planet: &Planet) -> (f64, f64, f64) {
+#[inline(always)]
+pub fn rates(x: &State, env: &Environment) -> (f64, f64, f64) {
     let (sin_gamma, cos_gamma) = x.flight_path_rad.sin_cos();
     let dv = -env.drag_accel_m_s2 - env.gravity_m_s2 * sin_gamma;
     let dgamma =
-        (x.velocity_m_s / (planet.radius_m + x.altitude_m) - env.gravity_m_s2 / x.velocity_m_s) * cos_gamma;
+        (x.velocity_m_s * env.inverse_distance_per_m - env.gravity_m_s2 / x.velocity_m_s) * cos_gamma;
     let dh = x.velocity_m_s * sin_gamma;
     (dv, dgamma, dh)
 }
@@ -70,8 +70,12 @@ mod tests {
     fn vacuum_flight_is_a_ballistic_arc() {
         let planet = Planet { radius_m: 3_390_000.0, surface_gravity_m_s2: 3.86 };
         let x = State { velocity_m_s: 100.0, flight_path_rad: 0.0, altitude_m: 0.0, ..State::default() };
-        let env = Environment { gravity_m_s2: 3.86, ..Environment::default() };
-        let (dv, dgamma, dh) = rates(&x, &env, &planet);
+        let env = Environment {
+            gravity_m_s2: 3.86,
+            inverse_distance_per_m: 1.0 / planet.radius_m,
+            ..Environment::default()
+        };
+        let (dv, dgamma, dh) = rates(&x, &env);
         assert_eq!(dv, 0.0);
         assert_eq!(dh, 0.0);
         assert!((dgamma - (100.0 / 3_390_000.0 - 0.0386)).abs() < 1e-15);

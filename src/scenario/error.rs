@@ -27,12 +27,8 @@ pub struct Problem {
 pub enum ScenarioError {
     #[error("no scenario file or built-in scenario named `{name}` (built-in: {})", available.join(", "))]
     NotFound { name: String, available: Vec<String> },
-    #[error("{origin}: cannot read: {source}")]
-    Read {
-        origin: String,
-        #[source]
-        source: std::io::Error,
-    },
+    #[error("{origin}: cannot read: {error}")]
+    Read { origin: String, error: std::io::Error },
     #[error("{origin}:{line}:{column}: TOML syntax error: {message}")]
     Syntax { origin: String, line: usize, column: usize, message: String },
     #[error("{}", format_problems(origin, problems))]

@@ -10,7 +10,7 @@ pub fn resolve_argument(argument: &str) -> Result<Source, ScenarioError> {
     let path = Path::new(argument);
     if path.is_file() || argument.ends_with(".toml") {
         let text = std::fs::read_to_string(path)
-            .map_err(|source| ScenarioError::Read { origin: argument.to_string(), source })?;
+            .map_err(|error| ScenarioError::Read { origin: argument.to_string(), error })?;
         return Ok(Source { origin: Origin::File(path.to_path_buf()), text });
     }
     match builtin::scenario(argument) {

@@ -121,14 +121,14 @@ impl IntegratorConfig {
     /// A fresh stepper; the variable step starts from `step_s`.
     pub fn stepper(&self) -> Stepper {
         match self.method {
-            Method::Fixed => Stepper::Fixed(FixedEuler { step_ns: self.step_ns }),
+            Method::Fixed => Stepper::Fixed(FixedEuler::new(self.step_ns)),
             Method::Variable => Stepper::Variable(VariableEuler {
                 proposed_ns: self.step_ns,
                 tolerance: self.tolerance,
                 min_step_ns: self.min_step_ns,
                 max_step_ns: self.max_step_ns,
             }),
-            Method::Rk4 => Stepper::Rk4(Rk4 { step_ns: self.step_ns }),
+            Method::Rk4 => Stepper::Rk4(Rk4::new(self.step_ns)),
         }
     }
 }

@@ -69,7 +69,7 @@ pub(super) fn build(
     let raw: RawScenario =
         serde_path_to_error::deserialize(toml::Value::Table(doc.clone())).map_err(|e| {
             let key = KeyPath::from_serde(e.path());
-            invalid(vec![(key, e.inner().to_string().trim().to_string())])
+            invalid(vec![(key, e.inner().message().trim().replace("expected f64", "expected a number"))])
         })?;
 
     let mut checker = Checker::default();

@@ -83,8 +83,14 @@ pub struct Sim {
     pulse: [PulseChannel; 2],
     /// The law's last demand (pulse mode: sampled at the period start).
     commanded: Torque,
-    /// Ideal mode: which jets the continuous law is using.
-    ideal_on: [bool; 4],
+    /// The torque acting at `x`.
+    applied: Torque,
+    /// Altitudes the atmosphere model covers.
+    atmosphere_range_m: (f64, f64),
+    /// ε·max(K) of the law in command (0 when it is not), kept in step with `physics`.
+    decay_rate_limit_rad_s: f64,
+    /// ε·K_α, ε·K_ω of the law in command (0 when it is not): the averaged loop's decay.
+    averaged_decay_per_s: [f64; 2],
     /// The jets' on/off state last reported as edges.
     reported_on: [bool; 4],
     next_period_ns: i64,
@@ -105,6 +111,8 @@ impl Sim {
     /// A run at the entry state; nothing happens until the first `advance_to` or `apply`.
     pub fn new(scenario: Scenario) -> Self {
         let physics = Physics::new(&scenario, scenario.control.mode);
+        let decay_rate_limit_rad_s = Self::compute_decay_rate_limit(&physics);
+        let averaged_decay_per_s = Self::compute_averaged_decay(&physics);
         let x = scenario.entry;
         let env = physics.model.environment(&x);
         let stats = Stats {
@@ -122,7 +130,10 @@ impl Sim {
             jets: JetBank::default(),
             pulse: [PulseChannel::default(); 2],
             commanded: Torque::default(),
-            ideal_on: [false; 4],
+            applied: Torque::default(),
+            atmosphere_range_m: scenario.model.atmosphere.valid_range_m(),
+            decay_rate_limit_rad_s,
+            averaged_decay_per_s,
             reported_on: [false; 4],
             next_period_ns: 0,
             next_event: 0,
@@ -262,6 +273,7 @@ impl Sim {
             }
         };
         let mut duration_ns = step.duration_ns;
+        let mut duration_s = step.duration_s;
         let mut next = step.state;
         self.counters.steps += 1;
         self.counters.rejected_steps += step.rejected;
@@ -282,11 +294,12 @@ impl Sim {
                 CROSSING_TOLERANCE_M,
             );
             duration_ns = crossing.duration_ns;
+            duration_s = seconds(duration_ns);
             next = crossing.state;
             self.counters.rhs_evaluations += crossing.rhs_evaluations;
         }
 
-        self.account_step(duration_ns);
+        self.account_step(duration_ns, duration_s);
         self.t_ns += duration_ns;
         self.x = next;
         self.last_step_ns = duration_ns;
@@ -296,7 +309,7 @@ impl Sim {
         }
         self.refresh_rates();
         self.update_stats(observer);
-        let (low_m, high_m) = self.physics.model.atmosphere.valid_range_m();
+        let (low_m, high_m) = self.atmosphere_range_m;
         if !crossed && !(low_m..=high_m).contains(&next.altitude_m) {
             let error = SimError::OutsideAtmosphere {
                 time_s: self.time_s(),
@@ -327,56 +340,56 @@ impl Sim {
         }
     }
 
-    /// Jet tallies and the averaged prediction over a step of `duration_ns` from `x`.
+    /// Jet tallies and the averaged prediction over a step from `x`.
     #[inline]
-    fn account_step(&mut self, duration_ns: i64) {
-        let h_s = seconds(duration_ns);
+    fn account_step(&mut self, duration_ns: i64, duration_s: f64) {
         match self.physics.thrusters.mode {
             ThrusterMode::Pulse => {
                 let thrusters = self.physics.thrusters;
                 self.jets.accumulate(duration_ns, |jet| thrusters.thrust_n(jet));
             }
-            ThrusterMode::Ideal => self.account_ideal_step(duration_ns),
+            ThrusterMode::Ideal => self.account_ideal_step(duration_ns, duration_s),
         }
-        let (k_alpha, k_omega) = self.physics.active_gains();
-        let epsilon = self.physics.model.epsilon;
-        self.averaged.alpha_rad *= 1.0 - epsilon * k_alpha * h_s;
-        self.averaged.omega_x_rad_s *= 1.0 - epsilon * k_omega * h_s;
+        let [alpha_decay, omega_decay] = self.averaged_decay_per_s;
+        self.averaged.alpha_rad *= 1.0 - alpha_decay * duration_s;
+        self.averaged.omega_x_rad_s *= 1.0 - omega_decay * duration_s;
     }
 
     /// Ideal mode: the continuous law's torque at the step start, as jet on-time and
     /// equivalent thrust impulse (|M|/l_arm · h).
-    fn account_ideal_step(&mut self, duration_ns: i64) {
-        let torque = self.physics.applied_torque(&self.x, &self.env);
-        for channel in Channel::ALL {
-            let value = torque.get(channel);
-            if value == 0.0 {
+    #[inline]
+    fn account_ideal_step(&mut self, duration_ns: i64, duration_s: f64) {
+        let [roll_inverse_arm, transverse_inverse_arm] = self.physics.inverse_arms_per_m;
+        let channels = [
+            (self.applied.roll_n_m, roll_inverse_arm, JetId::RollPlus, JetId::RollMinus),
+            (
+                self.applied.transverse_n_m,
+                transverse_inverse_arm,
+                JetId::TransversePlus,
+                JetId::TransverseMinus,
+            ),
+        ];
+        for (torque_n_m, inverse_arm_per_m, plus, minus) in channels {
+            if torque_n_m == 0.0 {
                 continue;
             }
-            let polarity = if value > 0.0 { Polarity::Plus } else { Polarity::Minus };
-            let jet = self.jets.get_mut(channel.jet(polarity));
+            let jet = self.jets.get_mut(if torque_n_m > 0.0 { plus } else { minus });
             jet.on_ns += duration_ns;
-            jet.impulse_n_s +=
-                value.abs() / self.physics.thrusters.pair(channel).arm_m * seconds(duration_ns);
+            jet.impulse_n_s += torque_n_m.abs() * inverse_arm_per_m * duration_s;
         }
     }
 
-    /// f(x) and the environment at the current state with the control now in force.
-    #[inline]
+    /// f(x), the environment and the control at the current state with the control now in
+    /// force (one right-hand-side evaluation, reused as f(x0) by the next step).
+    #[inline(always)]
     fn refresh_rates(&mut self) {
         self.env = self.physics.model.environment(&self.x);
-        self.rates = self.physics.rates_with(&self.x, &self.env);
+        let control = self.physics.control_at(&self.x, &self.env);
+        self.rates = self.physics.model.rates(&self.x, &self.env, control.rates);
+        self.applied = control.applied;
         self.counters.rhs_evaluations += 1;
-        match self.physics.thrusters.mode {
-            ThrusterMode::Pulse => {}
-            ThrusterMode::Ideal => {
-                self.commanded = self.physics.demand(&self.x, &self.env);
-                let applied = self.physics.ideal_torque(&self.commanded);
-                for jet in JetId::ALL {
-                    let value = applied.get(jet.channel()) * jet.polarity().sign();
-                    self.ideal_on[jet.index()] = value > 0.0;
-                }
-            }
+        if self.physics.thrusters.mode == ThrusterMode::Ideal {
+            self.commanded = control.commanded;
         }
     }
 
@@ -512,6 +525,7 @@ impl Sim {
                         self.commanded = Torque::default();
                     }
                     self.physics.mode = *mode;
+                    self.refresh_decay_rates();
                 }
             }
             Command::Set { key, value } => {
@@ -557,6 +571,7 @@ impl Sim {
         let faults = self.physics.faults;
         self.physics = Physics::new(&updated, mode);
         self.physics.faults = faults;
+        self.refresh_decay_rates();
         if updated.integrator != self.scenario.integrator {
             let proposed_ns = match &self.stepper {
                 Stepper::Variable(v) => Some(v.proposed_ns),
@@ -578,59 +593,101 @@ impl Sim {
     fn on_mask(&self) -> [bool; 4] {
         match self.physics.thrusters.mode {
             ThrusterMode::Pulse => self.jets.on_mask(),
-            ThrusterMode::Ideal => self.ideal_on,
+            ThrusterMode::Ideal => {
+                // The jets the continuous law is using, in JetId order.
+                let Torque { roll_n_m: roll, transverse_n_m: transverse } = self.applied;
+                [roll > 0.0, roll < 0.0, transverse > 0.0, transverse < 0.0]
+            }
         }
     }
 
     /// Peaks, thresholds and the averaging assumptions at the current state.
+    /// Peaks, thresholds and the averaging assumptions at the current state. Inlined into
+    /// the step: a call here would spill the whole floating-point state around it; the
+    /// rare first violations are reported out of line.
+    #[inline(always)]
     fn update_stats<O: Observer + ?Sized>(&mut self, observer: &mut O) {
         let t = self.t_ns;
         let env = self.env;
         let s = &mut self.stats;
         s.dynamic_pressure_pa.update(t, env.dynamic_pressure_pa);
-        s.deceleration_g.update(t, env.drag_accel_m_s2 / STANDARD_GRAVITY_M_S2);
+        s.deceleration_g.update(t, env.drag_accel_m_s2 * (1.0 / STANDARD_GRAVITY_M_S2));
         s.k_alpha.update(t, env.k_alpha);
         s.k_omega.update(t, env.k_omega);
         s.alpha.update(t, self.x.alpha_rad);
         s.omega_x.update(t, self.x.roll_rate_rad_s);
         if s.k_alpha_bound_exceeded_ns.is_none() && env.k_alpha > self.scenario.k_alpha_bound {
-            s.k_alpha_bound_exceeded_ns = Some(t);
-            let text = format!(
-                "averaging assumption violated: k_alpha = {:.3} exceeds its bound {}",
-                env.k_alpha, self.scenario.k_alpha_bound
-            );
-            self.log(observer, Level::Warning, text);
+            self.report_k_alpha_bound(observer);
         }
         if self.stats.phase_rate_too_slow_ns.is_none() && self.phase_rate_too_slow() {
-            self.stats.phase_rate_too_slow_ns = Some(t);
-            let text = format!(
-                "averaging assumption violated: phase rate {:.4} rad/s is below eps*K = {:.4} rad/s",
-                self.physics.model.phase_rate_rad_s(&self.x).abs(),
-                self.decay_rate_limit()
-            );
-            self.log(observer, Level::Warning, text);
+            self.report_slow_phase(observer);
         }
         if self.stats.model_branch_left_ns.is_none()
             && (self.x.roll_rate_rad_s <= 0.0 || self.x.alpha_rad < 0.0)
         {
-            self.stats.model_branch_left_ns = Some(t);
-            let text = format!(
-                "model branch left: omega_x = {:.4} rad/s, alpha = {:.4} rad (equations (1) are for omega_x > 0, alpha >= 0)",
-                self.x.roll_rate_rad_s, self.x.alpha_rad
-            );
-            self.log(observer, Level::Warning, text);
+            self.report_branch_left(observer);
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn report_k_alpha_bound<O: Observer + ?Sized>(&mut self, observer: &mut O) {
+        self.stats.k_alpha_bound_exceeded_ns = Some(self.t_ns);
+        let text = format!(
+            "averaging assumption violated: k_alpha = {:.3} exceeds its bound {}",
+            self.env.k_alpha, self.scenario.k_alpha_bound
+        );
+        self.log(observer, Level::Warning, text);
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn report_slow_phase<O: Observer + ?Sized>(&mut self, observer: &mut O) {
+        self.stats.phase_rate_too_slow_ns = Some(self.t_ns);
+        let text = format!(
+            "averaging assumption violated: phase rate {:.4} rad/s is below eps*K = {:.4} rad/s",
+            self.physics.model.phase_rate_rad_s(&self.x).abs(),
+            self.decay_rate_limit()
+        );
+        self.log(observer, Level::Warning, text);
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn report_branch_left<O: Observer + ?Sized>(&mut self, observer: &mut O) {
+        self.stats.model_branch_left_ns = Some(self.t_ns);
+        let text = format!(
+            "model branch left: omega_x = {:.4} rad/s, alpha = {:.4} rad (equations (1) are for omega_x > 0, alpha >= 0)",
+            self.x.roll_rate_rad_s, self.x.alpha_rad
+        );
+        self.log(observer, Level::Warning, text);
     }
 
     /// ε·max(K_α, K_ω) while the law is in command: the controlled decay rate the phase
     /// must outrun for averaging to hold.
     fn decay_rate_limit(&self) -> f64 {
-        let (k_alpha, k_omega) = self.physics.active_gains();
-        self.physics.model.epsilon * k_alpha.max(k_omega)
+        self.decay_rate_limit_rad_s
     }
 
+    fn compute_averaged_decay(physics: &Physics) -> [f64; 2] {
+        let (k_alpha, k_omega) = physics.active_gains();
+        [physics.model.epsilon * k_alpha, physics.model.epsilon * k_omega]
+    }
+
+    /// Re-derives the cached decay rates after the law or its parameters changed.
+    fn refresh_decay_rates(&mut self) {
+        self.decay_rate_limit_rad_s = Self::compute_decay_rate_limit(&self.physics);
+        self.averaged_decay_per_s = Self::compute_averaged_decay(&self.physics);
+    }
+
+    fn compute_decay_rate_limit(physics: &Physics) -> f64 {
+        let (k_alpha, k_omega) = physics.active_gains();
+        physics.model.epsilon * k_alpha.max(k_omega)
+    }
+
+    #[inline]
     fn phase_rate_too_slow(&self) -> bool {
-        let limit = self.decay_rate_limit();
+        let limit = self.decay_rate_limit_rad_s;
         limit > 0.0 && self.physics.model.phase_rate_rad_s(&self.x).abs() < limit
     }
 
@@ -640,7 +697,7 @@ impl Sim {
     }
 
     fn current_sample(&self) -> Sample {
-        let applied = self.physics.applied_torque(&self.x, &self.env);
+        let applied = self.applied;
         Sample {
             step: self.counters.steps,
             t_ns: self.t_ns,

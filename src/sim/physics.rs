@@ -5,7 +5,7 @@ use crate::control::{
     BellmanLaw, Channel, ControlLaw, ControlMode, JetBank, JetFault, JetId, Polarity, ThrusterMode, Torque,
     rates_for, torque_for,
 };
-use crate::model::{Environment, Model, State};
+use crate::model::{ControlRates, Environment, Model, State};
 use crate::scenario::{Scenario, Thrusters};
 
 /// What the right-hand side needs beyond the state; changes only at step boundaries.
@@ -20,6 +20,16 @@ pub struct Physics {
     /// Ideal mode: health of each jet, so a failed jet removes that sign of control and a
     /// stuck one adds its full torque.
     pub faults: [JetFault; 4],
+    /// 1/l_arm per channel (roll, transverse): ideal-mode torque to equivalent thrust.
+    pub inverse_arms_per_m: [f64; 2],
+}
+
+/// The control at one state: what the law asks, what acts, and its effect on the rates.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ControlAt {
+    pub commanded: Torque,
+    pub applied: Torque,
+    pub rates: ControlRates,
 }
 
 impl Physics {
@@ -31,6 +41,10 @@ impl Physics {
             mode,
             jet_torque: Torque::default(),
             faults: [JetFault::Nominal; 4],
+            inverse_arms_per_m: [
+                1.0 / scenario.thrusters.roll.arm_m,
+                1.0 / scenario.thrusters.transverse.arm_m,
+            ],
         }
     }
 
@@ -44,16 +58,34 @@ impl Physics {
     /// dx/dt at `x` with its environment already computed.
     #[inline]
     pub fn rates_with(&self, x: &State, env: &Environment) -> State {
-        let torque = self.applied_torque(x, env);
-        self.model.rates(x, env, rates_for(torque, env, &self.model.vehicle))
+        self.model.rates(x, env, self.control_at(x, env).rates)
     }
 
-    /// The torque acting at `x`.
-    #[inline]
-    pub fn applied_torque(&self, x: &State, env: &Environment) -> Torque {
+    /// The control acting at `x`: in pulse mode the jets now firing, in ideal mode the law
+    /// itself (through the jets' faults).
+    #[inline(always)]
+    pub fn control_at(&self, x: &State, env: &Environment) -> ControlAt {
         match self.thrusters.mode {
-            ThrusterMode::Pulse => self.jet_torque,
-            ThrusterMode::Ideal => self.ideal_torque(&self.demand(x, env)),
+            ThrusterMode::Pulse => ControlAt {
+                commanded: Torque::default(),
+                applied: self.jet_torque,
+                rates: rates_for(self.jet_torque, env, &self.model.vehicle),
+            },
+            ThrusterMode::Ideal => {
+                let commanded = self.demand(x, env);
+                if self.faults == [JetFault::Nominal; 4] && self.mode == ControlMode::Bellman {
+                    // The paper's idealisation: ε·u applied as it is (the same as mapping the
+                    // demanded torque back through `rates_for`, without the round trip).
+                    let u = self.law.signals(x);
+                    let epsilon = self.model.epsilon;
+                    let rates =
+                        ControlRates { roll_rad_s2: epsilon * u.u_omega, alpha_rad_s: epsilon * u.u_alpha };
+                    ControlAt { commanded, applied: commanded, rates }
+                } else {
+                    let applied = self.ideal_torque(&commanded);
+                    ControlAt { commanded, applied, rates: rates_for(applied, env, &self.model.vehicle) }
+                }
+            }
         }
     }
 

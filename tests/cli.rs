@@ -1,0 +1,455 @@
+//! The binary end to end: exit codes, help, outputs and every bad-input case of the
+//! scenario format, each with its message checked.
+
+use std::path::{Path, PathBuf};
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+
+const BAKRY: &str = include_str!("../scenarios/bakry2022.toml");
+const GRAM: &str = include_str!("../scenarios/atmospheres/mars_gram_2010_nominal.csv");
+
+fn descent() -> Command {
+    let mut cmd = Command::cargo_bin("descent").unwrap();
+    cmd.env("NO_COLOR", "1").env("RERUN", "off");
+    cmd
+}
+
+/// A folder holding a copy of bakry2022.toml (edited by `edit`) and its table.
+fn scenario_dir(edit: impl Fn(&str) -> String) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("atmospheres")).unwrap();
+    std::fs::write(dir.path().join("atmospheres/mars_gram_2010_nominal.csv"), GRAM).unwrap();
+    let path = dir.path().join("case.toml");
+    std::fs::write(&path, edit(BAKRY)).unwrap();
+    (dir, path)
+}
+
+fn arg(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+/// The 1-based line of the first line of `text` containing `needle`.
+fn line_of(text: &str, needle: &str) -> usize {
+    text.lines().position(|l| l.contains(needle)).unwrap() + 1
+}
+
+#[test]
+fn help_lists_the_exit_codes_and_subcommands() {
+    descent().arg("--help").assert().success().stdout(
+        predicate::str::contains("Exit codes:")
+            .and(predicate::str::contains("130"))
+            .and(predicate::str::contains("sim"))
+            .and(predicate::str::contains("check"))
+            .and(predicate::str::contains("compare"))
+            .and(predicate::str::contains("scenarios")),
+    );
+    descent().args(["sim", "--help"]).assert().success().stdout(predicate::str::contains("--set"));
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    descent().args(["sim"]).assert().code(2);
+    descent().args(["frobnicate"]).assert().code(2);
+}
+
+#[test]
+fn scenarios_lists_the_shipped_ones() {
+    descent().arg("scenarios").assert().success().stdout(
+        predicate::str::contains("bakry2022")
+            .and(predicate::str::contains("bakry2022-blunt"))
+            .and(predicate::str::contains("bakry2022-jet-failure")),
+    );
+}
+
+#[test]
+fn sim_meets_the_criteria_and_exits_0_with_a_summary() {
+    descent()
+        .args(["sim", "bakry2022"])
+        .assert()
+        .code(0)
+        .stdout(predicate::str::contains("parachute").and(predicate::str::contains("criteria       MET")));
+}
+
+#[test]
+fn a_failed_jet_misses_the_criteria_and_exits_1() {
+    descent().args(["sim", "bakry2022-jet-failure", "--quiet"]).assert().code(1).stdout("");
+}
+
+#[test]
+fn reaching_the_time_limit_exits_1() {
+    let out = descent().args(["sim", "bakry2022", "--json", "--set", "end.max_time_s=50"]).assert().code(1);
+    let json: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    assert_eq!(json["end_reason"], "time_limit");
+    assert_eq!(json["end_time_s"], 50.0);
+}
+
+#[test]
+fn json_summary_has_the_documented_keys() {
+    let out = descent().args(["sim", "bakry2022", "--json"]).assert().code(0);
+    let json: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    for key in [
+        "end_reason",
+        "end_time_s",
+        "end_altitude_m",
+        "end_velocity_m_s",
+        "mach_end",
+        "dynamic_pressure_end_pa",
+        "alpha_end_rad",
+        "omega_x_end_rad_s",
+        "alpha_first_below_s",
+        "omega_x_first_below_s",
+        "alpha_settle_s",
+        "omega_x_settle_s",
+        "peak_dynamic_pressure_pa",
+        "peak_deceleration_g",
+        "peak_k_alpha",
+        "peak_k_omega",
+        "k_alpha_bound_exceeded_at_s",
+        "phase_rate_too_slow_at_s",
+        "pulses",
+        "jet_on_time_s",
+        "propellant_kg_per_jet",
+        "propellant_kg",
+        "steps",
+        "rejected_steps",
+        "rhs_evaluations",
+        "criteria_met",
+        "warnings",
+    ] {
+        assert!(json.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(json["end_reason"], "parachute");
+    assert_eq!(json["criteria_met"], true);
+    for jet in ["roll+", "roll-", "transverse+", "transverse-"] {
+        assert!(json["pulses"][jet].is_u64(), "{jet}");
+        assert!(json["propellant_kg_per_jet"][jet].is_f64(), "{jet}");
+    }
+    assert!((json["end_altitude_m"].as_f64().unwrap() - 10_000.0).abs() <= 1e-3);
+    // Never-settled times are null, not absent.
+    assert!(json["alpha_settle_s"].is_null());
+}
+
+#[test]
+fn csv_has_the_documented_columns_and_reads_back_bit_exact() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("nested/run.csv");
+    let out = descent().args(["sim", "bakry2022", "--json", "--csv", arg(&csv)]).assert().code(0);
+    let json: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    assert!(header.starts_with(
+        "time_s,altitude_m,velocity_m_s,dynamic_pressure_pa,alpha_rad,omega_x_rad_s,theta_rad,k_alpha,k_omega,alpha_avg_rad,omega_x_avg_rad_s,roll+,roll-,transverse+,transverse-"
+    ));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let first = &rows[0];
+    assert_eq!(first[0], "0");
+    assert_eq!(first[1], "100000");
+    assert_eq!(first[4], "0.32");
+    let last = rows.last().unwrap();
+    // The final state is the summary's, to the last bit.
+    assert_eq!(last[0].parse::<f64>().unwrap(), json["end_time_s"].as_f64().unwrap());
+    assert_eq!(last[4].parse::<f64>().unwrap(), json["alpha_end_rad"].as_f64().unwrap());
+    assert_eq!(last[5].parse::<f64>().unwrap(), json["omega_x_end_rad_s"].as_f64().unwrap());
+    // About one sample per 0.1 s, each at the first step end at or after its multiple.
+    let times: Vec<f64> = rows.iter().map(|r| r[0].parse().unwrap()).collect();
+    assert!((times.len() as f64 - 1564.0).abs() < 3.0, "{} rows", times.len());
+    for (k, t) in times.iter().enumerate().skip(1).take(100) {
+        assert!((t - k as f64 * 0.1).abs() < 1.01e-3, "row {k} at {t}");
+    }
+}
+
+#[test]
+fn repeated_runs_are_bit_identical() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |name: &str| {
+        let csv = dir.path().join(name);
+        let out = descent()
+            .args([
+                "sim",
+                "bakry2022-jet-failure",
+                "--json",
+                "--csv",
+                arg(&csv),
+                "--set",
+                "integrator.method=variable",
+            ])
+            .assert()
+            .code(1);
+        (out.get_output().stdout.clone(), std::fs::read(csv).unwrap())
+    };
+    let (json_a, csv_a) = run("a.csv");
+    let (json_b, csv_b) = run("b.csv");
+    assert_eq!(json_a, json_b);
+    assert_eq!(csv_a, csv_b);
+}
+
+#[test]
+fn check_prints_the_resolved_parameters() {
+    descent().args(["check", "bakry2022"]).assert().success().stdout(
+        predicate::str::contains("m_A   = 56.568542")
+            .and(predicate::str::contains("K_alpha = sqrt(a_alpha/b_alpha) = 200.000000"))
+            .and(predicate::str::contains("2/(eps K) = 25.0000 s"))
+            .and(predicate::str::contains("lambda_alpha")),
+    );
+}
+
+#[test]
+fn a_scenario_file_runs_with_its_table_relative_to_its_folder() {
+    let (_dir, path) = scenario_dir(|t| t.to_string());
+    descent().args(["sim", arg(&path), "--quiet"]).assert().code(0);
+}
+
+#[test]
+fn an_unwritable_csv_path_is_refused_before_the_run() {
+    descent()
+        .args(["sim", "bakry2022", "--csv", "/proc/definitely/not/here.csv"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("cannot write CSV to /proc/definitely/not/here.csv"));
+}
+
+// ----- bad input: each prints the file, line:column, the key and what is allowed; exit 2 -----
+
+fn bad(edit: impl Fn(&str) -> String, expected: &[&str]) -> String {
+    let (_dir, path) = scenario_dir(edit);
+    let out = descent().args(["sim", arg(&path)]).assert().code(2);
+    let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
+    for needle in expected {
+        assert!(stderr.contains(needle), "stderr lacks `{needle}`:\n{stderr}");
+    }
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    stderr
+}
+
+#[test]
+fn missing_file() {
+    descent()
+        .args(["sim", "no/such/scenario.toml"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("no/such/scenario.toml: cannot read"));
+}
+
+#[test]
+fn unknown_builtin_name_lists_the_builtins() {
+    descent()
+        .args(["sim", "bakry2023"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("`bakry2023`").and(predicate::str::contains("bakry2022-blunt")));
+}
+
+#[test]
+fn toml_syntax_error() {
+    let line = line_of(BAKRY, "mass_kg");
+    bad(
+        |t| t.replace("mass_kg = 576.0", "mass_kg = = 576.0"),
+        &[&format!("case.toml:{line}:"), "TOML syntax error"],
+    );
+}
+
+#[test]
+fn unknown_key() {
+    let line = line_of(BAKRY, "mass_kg");
+    bad(
+        |t| t.replace("mass_kg = 576.0", "mass_kg = 576.0\nmas_kg = 1.0"),
+        &[&format!("case.toml:{}:1: vehicle.mas_kg", line + 1), "unknown field `mas_kg`", "mass_kg"],
+    );
+}
+
+#[test]
+fn wrong_type() {
+    let line = line_of(BAKRY, "mass_kg");
+    bad(
+        |t| t.replace("mass_kg = 576.0", "mass_kg = \"heavy\""),
+        &[&format!("case.toml:{line}:1: vehicle.mass_kg"), "invalid type"],
+    );
+}
+
+#[test]
+fn unknown_enum_value_lists_the_allowed_ones() {
+    bad(
+        |t| t.replace("method = \"fixed\"", "method = \"rk45\""),
+        &["integrator.method", "`fixed`", "`variable`"],
+    );
+}
+
+#[test]
+fn out_of_range_values_are_all_reported() {
+    let stderr = bad(
+        |t| t.replace("mass_kg = 576.0", "mass_kg = -5.0").replace("b_alpha = 0.0001", "b_alpha = 0.0"),
+        &["2 problems", "vehicle.mass_kg: -5: must be > 0", "control.b_alpha: 0: must be > 0"],
+    );
+    let line = line_of(BAKRY, "mass_kg");
+    assert!(stderr.contains(&format!("case.toml:{line}:1: vehicle.mass_kg")), "{stderr}");
+}
+
+#[test]
+fn misordered_step_bounds() {
+    bad(
+        |t| t.replace("min_step_s = 1e-6", "min_step_s = 1.0"),
+        &["integrator.min_step_s", "must not exceed integrator.max_step_s"],
+    );
+}
+
+#[test]
+fn negative_threshold() {
+    bad(
+        |t| t.replace("settle_alpha_rad = 0.01", "settle_alpha_rad = -0.01"),
+        &["criteria.settle_alpha_rad", ">= 0"],
+    );
+}
+
+#[test]
+fn missing_atmosphere_table() {
+    bad(
+        |t| t.replace("mars_gram_2010_nominal.csv", "nope.csv"),
+        &["atmosphere.table", "cannot read `atmospheres/nope.csv`"],
+    );
+}
+
+fn with_table(csv: &'static str) -> impl Fn(&str) -> String {
+    move |t: &str| {
+        let dir = std::env::temp_dir().join(format!("descent-table-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path =
+            dir.join(format!("{:x}.csv", csv.len() * 31 + csv.bytes().map(u64::from).sum::<u64>() as usize));
+        std::fs::write(&path, csv).unwrap();
+        t.replace("atmospheres/mars_gram_2010_nominal.csv", path.to_str().unwrap())
+    }
+}
+
+#[test]
+fn unsorted_atmosphere_table() {
+    bad(
+        with_table("altitude_m,density_kg_m3\n0,0.01\n200000,1e-12\n100000,1e-8\n"),
+        &["atmosphere.table", "line 4", "altitudes must increase strictly"],
+    );
+}
+
+#[test]
+fn non_positive_density_in_the_table() {
+    bad(
+        with_table("altitude_m,density_kg_m3\n0,0.01\n200000,0\n"),
+        &["atmosphere.table", "line 3", "must be > 0"],
+    );
+}
+
+#[test]
+fn a_table_that_does_not_cover_the_flight() {
+    bad(
+        with_table("altitude_m,density_kg_m3\n0,0.01\n50000,1e-5\n"),
+        &["atmosphere.table", "covers 0 m to 50000 m", "from 100000 m down to 10000 m"],
+    );
+}
+
+#[test]
+fn glenn_atmosphere_refuses_a_start_above_its_ceiling() {
+    bad(
+        |t| {
+            t.replace("model = \"table\"", "model = \"glenn\"")
+                .replace("table = \"atmospheres/mars_gram_2010_nominal.csv\"", "")
+        },
+        &["entry.altitude_m", "only up to 40000 m"],
+    );
+}
+
+#[test]
+fn exponential_atmosphere_needs_its_parameters() {
+    bad(
+        |t| {
+            t.replace("model = \"table\"", "model = \"exponential\"")
+                .replace("table = \"atmospheres/mars_gram_2010_nominal.csv\"", "")
+        },
+        &["atmosphere.surface_density_kg_m3", "atmosphere.scale_height_m", "required"],
+    );
+}
+
+#[test]
+fn an_event_naming_an_unknown_jet() {
+    bad(
+        |t| format!("{t}\n[[events]]\ntime_s = 5.0\naction = \"fail_off\"\njet = \"roll\"\n"),
+        &["events[0].jet", "unknown jet `roll`", "roll+"],
+    );
+}
+
+#[test]
+fn a_set_event_with_a_bad_value() {
+    bad(
+        |t| {
+            format!(
+                "{t}\n[[events]]\ntime_s = 5.0\naction = \"set\"\nkey = \"control.a_alpha\"\nvalue = -1.0\n"
+            )
+        },
+        &["events[0].value", "control.a_alpha", "must be > 0"],
+    );
+}
+
+#[test]
+fn bad_overrides_name_the_set() {
+    descent()
+        .args(["sim", "bakry2022", "--set", "vehicle.mass_kg=-1"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--set vehicle.mass_kg=-1: vehicle.mass_kg: -1: must be > 0"));
+    descent()
+        .args(["sim", "bakry2022", "--set", "vehicle.colour=red"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("unknown field `colour`"));
+    descent()
+        .args(["sim", "bakry2022", "--set", "novalue"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("KEY=VALUE"));
+}
+
+#[test]
+fn a_diverging_run_exits_3() {
+    descent()
+        .args(["sim", "bakry2022", "--set", "thrusters.mode=ideal", "--set", "asymmetry.epsilon=1000"])
+        .assert()
+        .code(3)
+        .stderr(predicate::str::contains("run failed").and(predicate::str::contains("non-finite")));
+}
+
+#[cfg(unix)]
+#[test]
+fn sigint_stops_the_run_keeps_the_csv_and_exits_130() {
+    use std::process::Stdio;
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("interrupted.csv");
+    let binary = assert_cmd::cargo::cargo_bin("descent");
+    // A 1 µs step makes the descent take minutes.
+    let child = std::process::Command::new(binary)
+        .args([
+            "sim",
+            "bakry2022",
+            "--json",
+            "--csv",
+            arg(&csv),
+            "--set",
+            "integrator.step_s=1e-6",
+            "--set",
+            "output.sample_every_s=0.001",
+        ])
+        .env("RERUN", "off")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let pid = child.id().to_string();
+    assert!(std::process::Command::new("kill").args(["-INT", &pid]).status().unwrap().success());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["end_reason"], "interrupted");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.ends_with('\n'), "the last row is complete");
+    let last_time: f64 = text.lines().last().unwrap().split(',').next().unwrap().parse().unwrap();
+    assert_eq!(last_time, json["end_time_s"].as_f64().unwrap(), "the final state is the last row");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("interrupted"));
+}
