@@ -75,6 +75,15 @@ pub enum ThrusterMode {
     Ideal,
 }
 
+impl ThrusterMode {
+    pub fn name(self) -> &'static str {
+        match self {
+            ThrusterMode::Pulse => "pulse",
+            ThrusterMode::Ideal => "ideal",
+        }
+    }
+}
+
 /// Who commands the jets.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]

@@ -58,7 +58,7 @@ pub fn describe(s: &Scenario) -> String {
     let _ = writeln!(
         out,
         "\njets: mode {}, period {} s, min on {} s, Isp {} s",
-        thruster_mode_name(t.mode),
+        t.mode.name(),
         seconds(s.control.period_ns),
         seconds(t.min_on_ns),
         t.isp_s
@@ -114,11 +114,4 @@ pub fn describe(s: &Scenario) -> String {
         }
     }
     out
-}
-
-fn thruster_mode_name(mode: crate::control::ThrusterMode) -> &'static str {
-    match mode {
-        crate::control::ThrusterMode::Pulse => "pulse",
-        crate::control::ThrusterMode::Ideal => "ideal",
-    }
 }

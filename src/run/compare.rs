@@ -103,8 +103,8 @@ pub fn measure(base: &Scenario) -> Report {
     Report {
         scenario: base.name.clone(),
         reference: format!(
-            "classical RK4 at h = {REFERENCE_STEP_S} s on the same event grid (thrusters {:?}), end state at the parachute altitude",
-            base.thrusters.mode
+            "classical RK4 at h = {REFERENCE_STEP_S} s on the same event grid ({} thrusters), end state at the parachute altitude",
+            base.thrusters.mode.name()
         ),
         reference_self_check: (
             (reference.alpha_end_rad - coarse.alpha_end_rad).abs(),
@@ -118,9 +118,9 @@ pub fn run(scenario: &Scenario, json: bool) -> Result<Outcome, Failure> {
     let report = measure(scenario);
     if json {
         let text = serde_json::to_string_pretty(&report).map_err(Failure::running)?;
-        println!("{text}");
+        super::print(&format!("{text}\n"))?;
     } else {
-        print!("{}", text(&report));
+        super::print(&text(&report))?;
     }
     Ok(Outcome::Done)
 }

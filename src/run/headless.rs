@@ -48,9 +48,9 @@ pub fn run(scenario: Scenario, output: &OutputArgs) -> Result<Outcome, Failure> 
             let text = serde_json::to_string_pretty(&summary)
                 .context("formatting the summary")
                 .map_err(Failure::running)?;
-            println!("{text}");
+            super::print(&format!("{text}\n"))?;
         } else {
-            print!("{}", report::summary_text(&summary));
+            super::print(&report::summary_text(&summary))?;
         }
     }
     let outcome = Outcome::of_run(sim.status(), &summary)?;

@@ -75,7 +75,7 @@ pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
         }
         Some(Command::Check(args)) => {
             let scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
-            print!("{}", check::describe(&scenario));
+            print(&check::describe(&scenario))?;
             Ok(Outcome::Done)
         }
         Some(Command::Compare(args)) => {
@@ -83,9 +83,21 @@ pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
             compare::run(&scenario, args.json)
         }
         Some(Command::Scenarios) => {
-            print!("{}", report::scenario_list());
+            print(&report::scenario_list())?;
             Ok(Outcome::Done)
         }
+    }
+}
+
+/// Writes `text` to stdout. A reader that went away (`descent sim … | head`) is not an
+/// error; any other write failure is a failure of the run's output (exit 3).
+pub fn print(text: &str) -> Result<(), Failure> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(Failure::running(anyhow::Error::new(e).context("writing to stdout"))),
     }
 }
 

@@ -175,7 +175,7 @@ impl Summary {
             rejected_steps: counters.rejected_steps,
             rhs_evaluations: counters.rhs_evaluations,
             integrator: describe_integrator(sim),
-            thrusters: scenario_thrusters(sim),
+            thrusters: sim.scenario().thrusters.mode.name().to_string(),
             control: sim.control_mode().name().to_string(),
             criteria_met,
             criteria,
@@ -201,13 +201,6 @@ fn describe_integrator(sim: &Sim) -> String {
             if method == crate::integrate::Method::Rk4 { "RK4" } else { "fixed Euler" },
             seconds(config.step_ns)
         ),
-    }
-}
-
-fn scenario_thrusters(sim: &Sim) -> String {
-    match sim.scenario().thrusters.mode {
-        crate::control::ThrusterMode::Pulse => "pulse".to_string(),
-        crate::control::ThrusterMode::Ideal => "ideal".to_string(),
     }
 }
 
