@@ -56,6 +56,20 @@ pub struct ScenarioArgs {
     pub set: Vec<String>,
 }
 
+/// Where a run's Rerun recording goes.
+#[derive(Debug, Args, Clone, Default)]
+pub struct RecordArgs {
+    /// Write the Rerun recording to PATH (default: recordings/<scenario>-<UTC time>.rrd)
+    #[arg(long, value_name = "PATH", conflicts_with = "no_record")]
+    pub record: Option<PathBuf>,
+    /// Do not write a recording
+    #[arg(long)]
+    pub no_record: bool,
+    /// Stream live to a running Rerun viewer (default 127.0.0.1:9876) instead of the file; with --record, to both
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "")]
+    pub connect: Option<String>,
+}
+
 /// Output of a headless run.
 #[derive(Debug, Args, Clone, Default)]
 pub struct OutputArgs {
@@ -68,6 +82,8 @@ pub struct OutputArgs {
     /// Print nothing but errors
     #[arg(long, short)]
     pub quiet: bool,
+    #[command(flatten)]
+    pub recording: RecordArgs,
 }
 
 #[derive(Debug, Args)]

@@ -9,10 +9,22 @@ use predicates::prelude::*;
 const BAKRY: &str = include_str!("../scenarios/bakry2022.toml");
 const GRAM: &str = include_str!("../scenarios/atmospheres/mars_gram_2010_nominal.csv");
 
+/// The binary, run in a scratch folder so default recordings do not land in the project.
 fn descent() -> Command {
     let mut cmd = Command::cargo_bin("descent").unwrap();
-    cmd.env("NO_COLOR", "1").env("RERUN", "off");
+    cmd.env("NO_COLOR", "1").env_remove("RERUN").current_dir(scratch_dir());
     cmd
+}
+
+/// `target/tmp/cli-scratch`, emptied once per test run.
+fn scratch_dir() -> &'static Path {
+    static DIR: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    DIR.get_or_init(|| {
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli-scratch");
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    })
 }
 
 /// A folder holding a copy of bakry2022.toml (edited by `edit`) and its table.
@@ -435,7 +447,7 @@ fn sigint_stops_the_run_keeps_the_csv_and_exits_130() {
             "--set",
             "output.sample_every_s=0.001",
         ])
-        .env("RERUN", "off")
+        .current_dir(scratch_dir())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()

@@ -4,6 +4,8 @@
 
 pub mod csv;
 pub mod memory;
+#[cfg(feature = "rerun")]
+pub mod rerun;
 
 pub use self::csv::CsvRecorder;
 pub use memory::MemoryRecorder;

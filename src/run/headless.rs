@@ -4,10 +4,10 @@
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 
+use super::output::RecordByDefault;
 use super::{Failure, Outcome, interrupt, report};
 use crate::cli::OutputArgs;
 use crate::integrate::ticks;
-use crate::record::{CsvRecorder, Recorder};
 use crate::scenario::Scenario;
 use crate::sim::Sim;
 
@@ -22,7 +22,8 @@ pub fn run_default() -> Result<Outcome, Failure> {
 
 /// Runs `scenario` to its end and reports as `output` asks.
 pub fn run(scenario: Scenario, output: &OutputArgs) -> Result<Outcome, Failure> {
-    let mut recorders = open_recorders(output)?;
+    let outputs = super::output::open(&scenario, output, RecordByDefault::Yes)?;
+    let mut recorders = outputs.recorders;
     interrupt::install();
     let mut sim = Sim::new(scenario);
     let progress = progress_bar(&sim, output);
@@ -53,23 +54,19 @@ pub fn run(scenario: Scenario, output: &OutputArgs) -> Result<Outcome, Failure> 
             super::print(&report::summary_text(&summary))?;
         }
     }
+    if !output.quiet {
+        if let Some(path) = &outputs.recording_path {
+            eprintln!("descent: recording {} (open it with: rerun {})", path.display(), path.display());
+        }
+        for note in &outputs.notes {
+            eprintln!("descent: {note}");
+        }
+    }
     let outcome = Outcome::of_run(sim.status(), &summary)?;
     if outcome == Outcome::Interrupted && !output.quiet {
         eprintln!("descent: interrupted at t = {:.3} s; outputs written up to there", summary.end_time_s);
     }
     Ok(outcome)
-}
-
-/// Opens every output before the run, so an unwritable path fails fast (exit 2).
-fn open_recorders(output: &OutputArgs) -> Result<Vec<Box<dyn Recorder>>, Failure> {
-    let mut recorders: Vec<Box<dyn Recorder>> = Vec::new();
-    if let Some(path) = &output.csv {
-        let csv = CsvRecorder::create(path)
-            .with_context(|| format!("cannot write CSV to {}", path.display()))
-            .map_err(Failure::setup)?;
-        recorders.push(Box::new(csv));
-    }
-    Ok(recorders)
 }
 
 fn progress_bar(sim: &Sim, output: &OutputArgs) -> ProgressBar {

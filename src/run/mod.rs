@@ -5,6 +5,7 @@ pub mod check;
 pub mod compare;
 pub mod headless;
 pub mod interrupt;
+pub mod output;
 pub mod report;
 
 use crate::cli::{Cli, Command};

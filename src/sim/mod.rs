@@ -712,6 +712,9 @@ impl Sim {
             propellant_kg: self.propellant_kg(),
             last_step_s: seconds(self.last_step_ns),
             averaging_violated: self.averaging_violated(),
+            mach: self.physics.model.mach(&self.x),
+            k_alpha_bound: self.scenario.k_alpha_bound,
+            decay_limit_rad_s: self.decay_rate_limit_rad_s,
         }
     }
 

@@ -27,6 +27,11 @@ pub struct Sample {
     pub last_step_s: f64,
     /// k_α above its bound, or the phase turning slower than ε·K.
     pub averaging_violated: bool,
+    pub mach: f64,
+    /// The bound on k_α in force.
+    pub k_alpha_bound: f64,
+    /// ε·max(K) of the law in command (0 when it is not): the phase rate must exceed it.
+    pub decay_limit_rad_s: f64,
 }
 
 impl Sample {

@@ -1,0 +1,550 @@
+//! A Rerun recording of a run (.rrd file and/or a live viewer): time series on a
+//! `sim_time` duration timeline (and a `step` sequence), jet edges and firings at their
+//! exact times, a 3-D view of the capsule, the event log, the scenario and the summary,
+//! and a default layout. Samples are buffered and sent as columns (`send_columns`), which
+//! costs a fraction of one `log` call per value.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{UnitQuaternion, Vector3};
+use rerun::blueprint::{
+    Blueprint, BlueprintActivation, Horizontal, Tabs, TextDocumentView, TextLogView, TimeSeriesView, Vertical,
+};
+use rerun::{RecordingStream, RecordingStreamBuilder, TimeColumn};
+
+use super::Recorder;
+use crate::control::JetId;
+use crate::integrate::seconds;
+use crate::scenario::Scenario;
+use crate::sim::{Firing, JetEdge, Level, LogEntry, Observer, Sample, Summary};
+
+/// The application id the viewer groups recordings under.
+pub const APPLICATION_ID: &str = "descent";
+/// The timeline all data is logged on (durations since entry).
+pub const TIMELINE: &str = "sim_time";
+/// The sequence timeline: the step count at each sample.
+pub const STEP_TIMELINE: &str = "step";
+/// Samples buffered before they are sent as columns.
+const BATCH_SAMPLES: usize = 2048;
+
+/// Where a recording goes.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RerunTarget {
+    /// An .rrd file.
+    pub path: Option<PathBuf>,
+    /// A running viewer (`rerun+http://…/proxy`).
+    pub connect_url: Option<String>,
+}
+
+/// Why a recording could not start or finish.
+#[derive(Debug, thiserror::Error)]
+pub enum RerunError {
+    #[error("cannot create the folder {}: {source}", path.display())]
+    Folder { path: PathBuf, source: std::io::Error },
+    #[error("cannot write the recording {}: {message}", path.display())]
+    File { path: PathBuf, message: String },
+    #[error(
+        "`{url}` is not a viewer address (expected HOST:PORT or rerun+http://HOST:PORT/proxy): {message}"
+    )]
+    Address { url: String, message: String },
+    #[error("the Rerun SDK is disabled by the environment (RERUN={0}): no recording is written")]
+    Disabled(String),
+    #[error("recording: {0}")]
+    Sdk(String),
+}
+
+/// Turns `--connect [ADDR]` into the viewer's proxy URL.
+pub fn connect_url(address: Option<&str>) -> String {
+    match address {
+        None | Some("") => format!("rerun+http://127.0.0.1:{}/proxy", rerun::DEFAULT_SERVER_PORT),
+        Some(a) if a.contains("://") => a.to_string(),
+        Some(a) => format!("rerun+http://{a}/proxy"),
+    }
+}
+
+/// A time series entity and its buffered values.
+struct Series {
+    path: &'static str,
+    values: Vec<f64>,
+}
+
+/// What one sample contributes to a series.
+type Extract = fn(&Sample) -> f64;
+
+/// Every time series: (entity path, display name, what to log).
+const SERIES: [(&str, &str, Extract); 20] = [
+    ("/trajectory/altitude_m", "altitude (m)", |s| s.state.altitude_m),
+    ("/trajectory/velocity_m_s", "speed (m/s)", |s| s.state.velocity_m_s),
+    ("/trajectory/flight_path_angle_rad", "flight-path angle (rad)", |s| s.state.flight_path_rad),
+    ("/trajectory/dynamic_pressure_pa", "dynamic pressure (Pa)", |s| s.env.dynamic_pressure_pa),
+    ("/trajectory/mach", "Mach", |s| s.mach),
+    ("/attitude/alpha_rad", "alpha (rad)", |s| s.state.alpha_rad),
+    ("/attitude/alpha_avg_rad", "alpha, averaged prediction (rad)", |s| s.alpha_avg_rad),
+    ("/attitude/omega_x_rad_s", "omega_x (rad/s)", |s| s.state.roll_rate_rad_s),
+    ("/attitude/omega_x_avg_rad_s", "omega_x, averaged prediction (rad/s)", |s| s.omega_x_avg_rad_s),
+    ("/attitude/theta_rad", "theta (rad)", |s| s.state.phase_rad),
+    ("/validity/k_alpha", "k_alpha", |s| s.env.k_alpha),
+    ("/validity/k_alpha_bound", "k_alpha bound", |s| s.k_alpha_bound),
+    ("/validity/k_omega", "k_omega", |s| s.env.k_omega),
+    ("/validity/phase_rate_rad_s", "|phase rate| (rad/s)", |s| s.phase_rate_rad_s.abs()),
+    ("/validity/decay_limit_rad_s", "eps*K (rad/s)", |s| s.decay_limit_rad_s),
+    ("/control/torque/roll_cmd_n_m", "roll torque commanded (N*m)", |s| s.commanded.roll_n_m),
+    ("/control/torque/roll_n_m", "roll torque applied (N*m)", |s| s.applied.roll_n_m),
+    ("/control/torque/transverse_cmd_n_m", "transverse torque commanded (N*m)", |s| {
+        s.commanded.transverse_n_m
+    }),
+    ("/control/torque/transverse_n_m", "transverse torque applied (N*m)", |s| s.applied.transverse_n_m),
+    ("/control/propellant_kg", "propellant used (kg)", |s| s.propellant_kg),
+];
+
+/// A jet's entity name: `+`/`-` would need escaping in entity paths.
+pub fn jet_entity(jet: JetId) -> &'static str {
+    match jet {
+        JetId::RollPlus => "roll_plus",
+        JetId::RollMinus => "roll_minus",
+        JetId::TransversePlus => "transverse_plus",
+        JetId::TransverseMinus => "transverse_minus",
+    }
+}
+
+/// Buffered rows of one jet: on/off edges and firings.
+#[derive(Default)]
+struct JetBuffer {
+    edge_ns: Vec<i64>,
+    edge_on: Vec<f64>,
+    firing_ns: Vec<i64>,
+    firing_duration_s: Vec<f64>,
+    firing_impulse_n_s: Vec<f64>,
+}
+
+/// A recording in progress.
+pub struct RerunRecorder {
+    rec: Option<RecordingStream>,
+    series: Vec<Series>,
+    sample_ns: Vec<i64>,
+    sample_steps: Vec<i64>,
+    attitude: Vec<rerun::Quaternion>,
+    velocity: Vec<[f32; 3]>,
+    jets: [JetBuffer; 4],
+    plume_length_m: [f32; 4],
+    error: Option<String>,
+    /// Where the file goes, for messages.
+    pub path: Option<PathBuf>,
+}
+
+impl RerunRecorder {
+    /// Opens the recording (creating the file's folder), and logs what does not change: the
+    /// layout, the scenario, the capsule's shape and the series styles.
+    pub fn start(scenario: &Scenario, target: &RerunTarget) -> Result<Self, RerunError> {
+        if let Ok(value) = std::env::var("RERUN")
+            && matches!(value.to_ascii_lowercase().as_str(), "off" | "0" | "false" | "no")
+        {
+            return Err(RerunError::Disabled(value));
+        }
+        let rec = open_stream(target)?;
+        rec.set_log_time_enabled(false);
+        let mut recorder = Self {
+            rec: Some(rec),
+            series: SERIES
+                .iter()
+                .map(|(path, _, _)| Series { path, values: Vec::with_capacity(BATCH_SAMPLES) })
+                .collect(),
+            sample_ns: Vec::with_capacity(BATCH_SAMPLES),
+            sample_steps: Vec::with_capacity(BATCH_SAMPLES),
+            attitude: Vec::with_capacity(BATCH_SAMPLES),
+            velocity: Vec::with_capacity(BATCH_SAMPLES),
+            jets: Default::default(),
+            plume_length_m: JetId::ALL.map(|jet| plume_length_m(scenario.thrusters.thrust_n(jet))),
+            error: None,
+            path: target.path.clone(),
+        };
+        recorder.log_static(scenario).map_err(|e| RerunError::Sdk(e.to_string()))?;
+        Ok(recorder)
+    }
+
+    fn stream(&self) -> Option<&RecordingStream> {
+        self.rec.as_ref()
+    }
+
+    fn keep_error<T>(&mut self, result: Result<T, impl std::fmt::Display>) {
+        if let Err(e) = result {
+            self.error.get_or_insert_with(|| e.to_string());
+        }
+    }
+
+    fn log_static(&mut self, scenario: &Scenario) -> rerun::RecordingStreamResult<()> {
+        let Some(rec) = self.stream() else { return Ok(()) };
+        default_blueprint().send(rec, BlueprintActivation { make_active: true, make_default: true })?;
+        rec.log_static("/scenario", &rerun::TextDocument::from_markdown(scenario_markdown(scenario)))?;
+        for (path, name, _) in SERIES {
+            rec.log_static(path, &rerun::SeriesLines::new().with_names([name]))?;
+        }
+        for jet in JetId::ALL {
+            let lines = rerun::SeriesLines::new()
+                .with_names([format!("{jet} on")])
+                .with_interpolation_mode(rerun::components::InterpolationMode::StepAfter);
+            rec.log_static(format!("/jets/{}/on", jet_entity(jet)), &lines)?;
+            rec.log_static(
+                format!("/jets/{}/firing_duration_s", jet_entity(jet)),
+                &rerun::SeriesPoints::new().with_names([format!("{jet} firing duration (s)")]),
+            )?;
+            rec.log_static(
+                format!("/jets/{}/firing_impulse_n_s", jet_entity(jet)),
+                &rerun::SeriesPoints::new().with_names([format!("{jet} firing impulse (N*s)")]),
+            )?;
+        }
+        rec.log_static("/world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
+        let (vertices, triangles) =
+            cone_mesh(scenario.model.vehicle.base_radius_m, scenario.model.vehicle.length_m);
+        rec.log_static(
+            "/world/capsule/body",
+            &rerun::Mesh3D::new(vertices).with_triangle_indices(triangles).with_albedo_factor(0xC8A064FF),
+        )?;
+        Ok(())
+    }
+
+    /// Sends the buffered samples, edges and firings as columns.
+    fn flush_columns(&mut self) {
+        let result = self.send_buffered();
+        self.keep_error(result);
+        self.sample_ns.clear();
+        self.sample_steps.clear();
+        self.attitude.clear();
+        self.velocity.clear();
+        for series in &mut self.series {
+            series.values.clear();
+        }
+        for jet in &mut self.jets {
+            *jet = JetBuffer::default();
+        }
+    }
+
+    fn send_buffered(&self) -> rerun::RecordingStreamResult<()> {
+        let Some(rec) = self.stream() else { return Ok(()) };
+        if !self.sample_ns.is_empty() {
+            let times = || {
+                [
+                    duration_column(&self.sample_ns),
+                    TimeColumn::new_sequence(STEP_TIMELINE, self.sample_steps.iter().copied()),
+                ]
+            };
+            for series in &self.series {
+                let scalars = rerun::Scalars::new(series.values.iter().copied());
+                rec.send_columns(series.path, times(), scalars.columns_of_unit_batches()?)?;
+            }
+            let transform =
+                rerun::Transform3D::update_fields().with_many_quaternion(self.attitude.iter().copied());
+            rec.send_columns("/world/capsule", times(), transform.columns_of_unit_batches()?)?;
+            let arrows = rerun::Arrows3D::update_fields().with_vectors(self.velocity.iter().copied());
+            rec.send_columns("/world/velocity", times(), arrows.columns_of_unit_batches()?)?;
+        }
+        for (jet, buffer) in JetId::ALL.iter().zip(&self.jets) {
+            let name = jet_entity(*jet);
+            if !buffer.edge_ns.is_empty() {
+                let values = rerun::Scalars::new(buffer.edge_on.iter().copied());
+                rec.send_columns(
+                    format!("/jets/{name}/on"),
+                    [duration_column(&buffer.edge_ns)],
+                    values.columns_of_unit_batches()?,
+                )?;
+            }
+            if !buffer.firing_ns.is_empty() {
+                let times = || [duration_column(&buffer.firing_ns)];
+                let durations = rerun::Scalars::new(buffer.firing_duration_s.iter().copied());
+                rec.send_columns(
+                    format!("/jets/{name}/firing_duration_s"),
+                    times(),
+                    durations.columns_of_unit_batches()?,
+                )?;
+                let impulses = rerun::Scalars::new(buffer.firing_impulse_n_s.iter().copied());
+                rec.send_columns(
+                    format!("/jets/{name}/firing_impulse_n_s"),
+                    times(),
+                    impulses.columns_of_unit_batches()?,
+                )?;
+            }
+        }
+        Ok(())
+    }
+
+    fn at_time(&self, t_ns: i64) -> Option<&RecordingStream> {
+        let rec = self.stream()?;
+        rec.set_duration_secs(TIMELINE, seconds(t_ns));
+        Some(rec)
+    }
+
+    fn log_plume(&mut self, edge: &JetEdge) {
+        let length = self.plume_length_m[edge.jet.index()];
+        let Some(rec) = self.at_time(edge.t_ns) else { return };
+        let path = format!("/world/capsule/plume/{}", jet_entity(edge.jet));
+        let result = if edge.on {
+            let (origin, direction) = plume_geometry(edge.jet);
+            rec.log(
+                path,
+                &rerun::Arrows3D::from_vectors([direction.map(|d| d * length)])
+                    .with_origins([origin])
+                    .with_colors([0xFF8C1AFF])
+                    .with_labels([edge.jet.name()]),
+            )
+        } else {
+            rec.log(path, &rerun::Clear::flat())
+        };
+        self.keep_error(result);
+    }
+}
+
+fn open_stream(target: &RerunTarget) -> Result<RecordingStream, RerunError> {
+    let builder = RecordingStreamBuilder::new(APPLICATION_ID);
+    if let Some(path) = &target.path {
+        create_folder(path)?;
+    }
+    let grpc = |url: &str| -> Result<rerun::sink::GrpcSink, RerunError> {
+        let uri = url.parse().map_err(|e: rerun::external::re_uri::Error| RerunError::Address {
+            url: url.to_string(),
+            message: e.to_string(),
+        })?;
+        Ok(rerun::sink::GrpcSink::new(uri))
+    };
+    let file = |path: &Path| -> Result<rerun::sink::FileSink, RerunError> {
+        rerun::sink::FileSink::new(path)
+            .map_err(|e| RerunError::File { path: path.to_path_buf(), message: e.to_string() })
+    };
+    let stream = match (&target.path, &target.connect_url) {
+        (Some(path), Some(url)) => builder.set_sinks((grpc(url)?, file(path)?)),
+        (None, Some(url)) => builder.set_sinks((grpc(url)?,)),
+        (Some(path), None) => builder.set_sinks((file(path)?,)),
+        (None, None) => builder.buffered(),
+    };
+    stream.map_err(|e| RerunError::Sdk(e.to_string()))
+}
+
+fn create_folder(path: &Path) -> Result<(), RerunError> {
+    match path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        Some(folder) => std::fs::create_dir_all(folder)
+            .map_err(|source| RerunError::Folder { path: folder.to_path_buf(), source }),
+        None => Ok(()),
+    }
+}
+
+fn duration_column(times_ns: &[i64]) -> TimeColumn {
+    TimeColumn::new_duration_nanos(TIMELINE, times_ns.iter().copied())
+}
+
+/// The layout a recording opens with: time series grouped on the left, the capsule, the
+/// event log and the documents on the right.
+fn default_blueprint() -> Blueprint {
+    let series = |name: &str, origin: &str| TimeSeriesView::new(name).with_origin(origin);
+    let jets = TimeSeriesView::new("Jets")
+        .with_origin("/jets")
+        .with_contents(JetId::ALL.map(|jet| format!("+ /jets/{}/on", jet_entity(jet))));
+    Blueprint::new(Horizontal::new([
+        Vertical::new([
+            series("Trajectory", "/trajectory").into(),
+            series("Attitude: simulated and averaged prediction", "/attitude").into(),
+            jets.into(),
+            series("Validity of the averaging", "/validity").into(),
+            series("Control", "/control").into(),
+        ])
+        .into(),
+        Vertical::new([
+            rerun::blueprint::Spatial3DView::new("Capsule").with_origin("/world").into(),
+            TextLogView::new("Events").with_origin("/log").into(),
+            Tabs::new([
+                TextDocumentView::new("Summary").with_origin("/summary").into(),
+                TextDocumentView::new("Scenario").with_origin("/scenario").into(),
+            ])
+            .into(),
+        ])
+        .into(),
+    ]))
+    .with_auto_views(false)
+}
+
+fn scenario_markdown(scenario: &Scenario) -> String {
+    let mut text = format!(
+        "# Scenario `{}`\n\n{}\n\nFrom {}.\n",
+        scenario.name,
+        scenario.description,
+        scenario.source.label()
+    );
+    if !scenario.overrides.is_empty() {
+        text.push_str("\nOverrides:\n");
+        for o in &scenario.overrides {
+            text.push_str(&format!("- `{}`\n", o.text));
+        }
+    }
+    text.push_str("\n```toml\n");
+    text.push_str(&scenario.source.text);
+    text.push_str("\n```\n");
+    text
+}
+
+fn summary_markdown(summary: &Summary) -> String {
+    let json = serde_json::to_string_pretty(summary).unwrap_or_default();
+    format!(
+        "# Summary\n\n```text\n{}```\n\n```json\n{json}\n```\n",
+        crate::run::report::summary_text(summary)
+    )
+}
+
+/// A cone along the body x axis: the base (heat shield) at x = 0 facing the flow, the apex
+/// at x = −L.
+fn cone_mesh(radius_m: f64, length_m: f64) -> (Vec<[f32; 3]>, Vec<[u32; 3]>) {
+    const RIM: u32 = 32;
+    let (r, l) = (radius_m as f32, length_m as f32);
+    let mut vertices = vec![[-l, 0.0, 0.0], [0.0, 0.0, 0.0]];
+    for i in 0..RIM {
+        let angle = i as f32 / RIM as f32 * std::f32::consts::TAU;
+        vertices.push([0.0, r * angle.cos(), r * angle.sin()]);
+    }
+    let mut triangles = Vec::new();
+    for i in 0..RIM {
+        let (a, b) = (2 + i, 2 + (i + 1) % RIM);
+        triangles.push([0, b, a]);
+        triangles.push([1, a, b]);
+    }
+    (vertices, triangles)
+}
+
+/// Body-frame origin and exhaust direction of each jet's plume (illustrative placement:
+/// roll jets tangential on the rim, transverse jets on the back cover).
+fn plume_geometry(jet: JetId) -> ([f32; 3], [f32; 3]) {
+    match jet {
+        JetId::RollPlus => ([-0.3, 0.0, 1.0], [0.0, 1.0, 0.0]),
+        JetId::RollMinus => ([-0.3, 0.0, 1.0], [0.0, -1.0, 0.0]),
+        JetId::TransversePlus => ([-1.5, 0.0, 0.3], [0.0, 0.0, 1.0]),
+        JetId::TransverseMinus => ([-1.5, 0.0, -0.3], [0.0, 0.0, -1.0]),
+    }
+}
+
+fn plume_length_m(thrust_n: f64) -> f32 {
+    (0.3 + 0.05 * thrust_n).min(1.5) as f32
+}
+
+/// The capsule's attitude in the world frame (x downrange, z up): the velocity is at the
+/// flight-path angle γ below the horizon; the symmetry axis is tilted from it by α, in the
+/// plane set by the aerodynamic roll angle φ = θ + π/2.
+pub fn attitude_quaternion(flight_path_rad: f64, alpha_rad: f64, phase_rad: f64) -> UnitQuaternion<f64> {
+    let roll_angle_rad = phase_rad + std::f64::consts::FRAC_PI_2;
+    let velocity_frame = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), -flight_path_rad);
+    let roll = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), roll_angle_rad);
+    let tilt = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), alpha_rad);
+    velocity_frame * roll * tilt
+}
+
+fn to_rerun(q: UnitQuaternion<f64>) -> rerun::Quaternion {
+    let c = q.coords;
+    rerun::Quaternion::from_xyzw([c.x as f32, c.y as f32, c.z as f32, c.w as f32])
+}
+
+impl Observer for RerunRecorder {
+    fn sample(&mut self, sample: &Sample) {
+        for ((_, _, extract), series) in SERIES.iter().zip(&mut self.series) {
+            series.values.push(extract(sample));
+        }
+        self.sample_ns.push(sample.t_ns);
+        self.sample_steps.push(sample.step as i64);
+        let x = &sample.state;
+        self.attitude.push(to_rerun(attitude_quaternion(x.flight_path_rad, x.alpha_rad, x.phase_rad)));
+        // The velocity as a 3 m arrow along the flight path.
+        let (sin_gamma, cos_gamma) = x.flight_path_rad.sin_cos();
+        self.velocity.push([3.0 * cos_gamma as f32, 0.0, 3.0 * sin_gamma as f32]);
+        if self.sample_ns.len() >= BATCH_SAMPLES {
+            self.flush_columns();
+        }
+    }
+
+    fn jet_edge(&mut self, edge: &JetEdge) {
+        let buffer = &mut self.jets[edge.jet.index()];
+        buffer.edge_ns.push(edge.t_ns);
+        buffer.edge_on.push(if edge.on { 1.0 } else { 0.0 });
+        self.log_plume(edge);
+    }
+
+    fn firing(&mut self, firing: &Firing) {
+        let Some(duration_ns) = firing.duration_ns else { return };
+        let buffer = &mut self.jets[firing.jet.index()];
+        buffer.firing_ns.push(firing.t_ns);
+        buffer.firing_duration_s.push(seconds(duration_ns));
+        buffer.firing_impulse_n_s.push(firing.impulse_n_s().unwrap_or_default());
+    }
+
+    fn log(&mut self, entry: &LogEntry) {
+        let level = match entry.level {
+            Level::Info => rerun::TextLogLevel::INFO,
+            Level::Warning => rerun::TextLogLevel::WARN,
+            Level::Error => rerun::TextLogLevel::ERROR,
+        };
+        let Some(rec) = self.at_time(entry.t_ns) else { return };
+        let result = rec.log("/log", &rerun::TextLog::new(entry.text.as_str()).with_level(level));
+        self.keep_error(result);
+    }
+}
+
+impl Recorder for RerunRecorder {
+    fn finish(&mut self, summary: &Summary) -> std::io::Result<()> {
+        self.flush_columns();
+        if let Some(rec) = self.rec.take() {
+            let result =
+                rec.log_static("/summary", &rerun::TextDocument::from_markdown(summary_markdown(summary)));
+            self.keep_error(result);
+            let flushed = rec.flush_blocking();
+            self.keep_error(flushed);
+            // Dropping the last handle writes the file's footer (its index).
+            drop(rec);
+        }
+        match self.error.take() {
+            Some(message) => Err(std::io::Error::other(format!("recording: {message}"))),
+            None => Ok(()),
+        }
+    }
+}
+
+impl Drop for RerunRecorder {
+    /// A recording abandoned without `finish` (an error path) still gets its data and footer.
+    fn drop(&mut self) {
+        self.flush_columns();
+        if let Some(rec) = self.rec.take() {
+            let _ = rec.flush_blocking();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn attitude_at_zero_alpha_points_the_axis_along_the_velocity() {
+        let gamma = -0.17;
+        let q = attitude_quaternion(gamma, 0.0, 1.234);
+        let axis = q * Vector3::x();
+        let velocity = Vector3::new(gamma.cos(), 0.0, gamma.sin());
+        assert!((axis - velocity).norm() < 1e-12);
+    }
+
+    #[test]
+    fn attitude_tilts_the_axis_by_alpha() {
+        let (gamma, alpha) = (-0.3, 0.32);
+        for phase in [0.0, 0.7, 2.0, -1.0] {
+            let axis = attitude_quaternion(gamma, alpha, phase) * Vector3::x();
+            let velocity = Vector3::new(gamma.cos(), 0.0, gamma.sin());
+            assert!((axis.dot(&velocity).acos() - alpha).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn connect_addresses_become_proxy_urls() {
+        assert_eq!(connect_url(Some("10.0.0.2:9876")), "rerun+http://10.0.0.2:9876/proxy");
+        assert_eq!(connect_url(Some("rerun+http://h:1/proxy")), "rerun+http://h:1/proxy");
+        assert!(connect_url(None).ends_with("/proxy"));
+    }
+
+    #[test]
+    fn the_cone_mesh_is_closed() {
+        let (vertices, triangles) = cone_mesh(1.25, 2.0);
+        assert_eq!(vertices.len(), 34);
+        assert_eq!(triangles.len(), 64);
+        assert!(triangles.iter().flatten().all(|&i| (i as usize) < vertices.len()));
+    }
+}
