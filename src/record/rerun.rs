@@ -8,7 +8,8 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::{UnitQuaternion, Vector3};
 use rerun::blueprint::{
-    Blueprint, BlueprintActivation, Horizontal, Tabs, TextDocumentView, TextLogView, TimeSeriesView, Vertical,
+    Blueprint, BlueprintActivation, ContainerLike, Horizontal, Tabs, TextDocumentView, TextLogView,
+    TimePanel, TimeSeriesView, Vertical,
 };
 use rerun::{RecordingStream, RecordingStreamBuilder, TimeColumn};
 
@@ -194,11 +195,13 @@ impl RerunRecorder {
             )?;
         }
         rec.log_static("/world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
-        let (vertices, triangles) =
-            cone_mesh(scenario.model.vehicle.base_radius_m, scenario.model.vehicle.length_m);
+        let cone = cone_mesh(scenario.model.vehicle.base_radius_m, scenario.model.vehicle.length_m);
         rec.log_static(
             "/world/capsule/body",
-            &rerun::Mesh3D::new(vertices).with_triangle_indices(triangles).with_albedo_factor(0xC8A064FF),
+            &rerun::Mesh3D::new(cone.positions)
+                .with_vertex_normals(cone.normals)
+                .with_triangle_indices(cone.triangles)
+                .with_albedo_factor(0xC8A064FF),
         )?;
         Ok(())
     }
@@ -330,22 +333,57 @@ fn duration_column(times_ns: &[i64]) -> TimeColumn {
     TimeColumn::new_duration_nanos(TIMELINE, times_ns.iter().copied())
 }
 
-/// The layout a recording opens with: time series grouped on the left, the capsule, the
-/// event log and the documents on the right.
+/// The layout a recording opens with: time series grouped in tabs on the left (one
+/// quantity per view, so scales do not clash), the capsule, the event log and the documents
+/// on the right; the time cursor follows the newest data.
 fn default_blueprint() -> Blueprint {
-    let series = |name: &str, origin: &str| TimeSeriesView::new(name).with_origin(origin);
-    let jets = TimeSeriesView::new("Jets")
+    let view = |name: &str, entities: &[&str]| -> ContainerLike {
+        TimeSeriesView::new(name)
+            .with_origin("/")
+            .with_contents(entities.iter().map(|e| format!("+ {e}")))
+            .into()
+    };
+    let jets = TimeSeriesView::new("Jets on/off")
         .with_origin("/jets")
         .with_contents(JetId::ALL.map(|jet| format!("+ /jets/{}/on", jet_entity(jet))));
+    let firings = TimeSeriesView::new("Firing durations (s)")
+        .with_origin("/jets")
+        .with_contents(JetId::ALL.map(|jet| format!("+ /jets/{}/firing_duration_s", jet_entity(jet))));
+    let trajectory = Tabs::new([
+        view("Altitude (m)", &["/trajectory/altitude_m"]),
+        view("Speed (m/s)", &["/trajectory/velocity_m_s"]),
+        view("Dynamic pressure (Pa)", &["/trajectory/dynamic_pressure_pa"]),
+        view("Mach", &["/trajectory/mach"]),
+        view("Flight-path angle (rad)", &["/trajectory/flight_path_angle_rad"]),
+    ]);
+    let attitude = Horizontal::new([
+        view(
+            "alpha (rad): simulated and averaged prediction",
+            &["/attitude/alpha_rad", "/attitude/alpha_avg_rad"],
+        ),
+        view(
+            "omega_x (rad/s): simulated and averaged prediction",
+            &["/attitude/omega_x_rad_s", "/attitude/omega_x_avg_rad_s"],
+        ),
+    ]);
+    let validity = Tabs::new([
+        view("k_alpha and its bound", &["/validity/k_alpha", "/validity/k_alpha_bound"]),
+        view("Phase rate vs eps*K (rad/s)", &["/validity/phase_rate_rad_s", "/validity/decay_limit_rad_s"]),
+        view("k_omega", &["/validity/k_omega"]),
+        view("theta (rad)", &["/attitude/theta_rad"]),
+    ]);
+    let control = Tabs::new([
+        view("Roll torque (N*m)", &["/control/torque/roll_cmd_n_m", "/control/torque/roll_n_m"]),
+        view(
+            "Transverse torque (N*m)",
+            &["/control/torque/transverse_cmd_n_m", "/control/torque/transverse_n_m"],
+        ),
+        view("Propellant used (kg)", &["/control/propellant_kg"]),
+        firings.into(),
+    ]);
     Blueprint::new(Horizontal::new([
-        Vertical::new([
-            series("Trajectory", "/trajectory").into(),
-            series("Attitude: simulated and averaged prediction", "/attitude").into(),
-            jets.into(),
-            series("Validity of the averaging", "/validity").into(),
-            series("Control", "/control").into(),
-        ])
-        .into(),
+        Vertical::new([trajectory.into(), attitude.into(), jets.into(), validity.into(), control.into()])
+            .into(),
         Vertical::new([
             rerun::blueprint::Spatial3DView::new("Capsule").with_origin("/world").into(),
             TextLogView::new("Events").with_origin("/log").into(),
@@ -358,6 +396,11 @@ fn default_blueprint() -> Blueprint {
         .into(),
     ]))
     .with_auto_views(false)
+    .with_time_panel(
+        TimePanel::new()
+            .with_timeline(TIMELINE)
+            .with_play_state(rerun::blueprint::components::PlayState::Following),
+    )
 }
 
 fn scenario_markdown(scenario: &Scenario) -> String {
@@ -388,22 +431,42 @@ fn summary_markdown(summary: &Summary) -> String {
 }
 
 /// A cone along the body x axis: the base (heat shield) at x = 0 facing the flow, the apex
-/// at x = −L.
-fn cone_mesh(radius_m: f64, length_m: f64) -> (Vec<[f32; 3]>, Vec<[u32; 3]>) {
-    const RIM: u32 = 32;
-    let (r, l) = (radius_m as f32, length_m as f32);
-    let mut vertices = vec![[-l, 0.0, 0.0], [0.0, 0.0, 0.0]];
+/// at x = −L. Each triangle has its own vertices and normal so the facets shade.
+fn cone_mesh(radius_m: f64, length_m: f64) -> ConeMesh {
+    const RIM: usize = 32;
+    let (r, l) = (radius_m, length_m);
+    let rim = |i: usize| {
+        let angle = (i % RIM) as f64 / RIM as f64 * std::f64::consts::TAU;
+        Vector3::new(0.0, r * angle.cos(), r * angle.sin())
+    };
+    let (apex, centre) = (Vector3::new(-l, 0.0, 0.0), Vector3::zeros());
+    let mut mesh = ConeMesh::default();
     for i in 0..RIM {
-        let angle = i as f32 / RIM as f32 * std::f32::consts::TAU;
-        vertices.push([0.0, r * angle.cos(), r * angle.sin()]);
+        let (a, b) = (rim(i), rim(i + 1));
+        mesh.push([apex, b, a]);
+        mesh.push([centre, a, b]);
     }
-    let mut triangles = Vec::new();
-    for i in 0..RIM {
-        let (a, b) = (2 + i, 2 + (i + 1) % RIM);
-        triangles.push([0, b, a]);
-        triangles.push([1, a, b]);
+    mesh
+}
+
+/// Triangles with per-face normals.
+#[derive(Default)]
+struct ConeMesh {
+    positions: Vec<[f32; 3]>,
+    normals: Vec<[f32; 3]>,
+    triangles: Vec<[u32; 3]>,
+}
+
+impl ConeMesh {
+    fn push(&mut self, corners: [Vector3<f64>; 3]) {
+        let normal = (corners[1] - corners[0]).cross(&(corners[2] - corners[0])).normalize();
+        let first = self.positions.len() as u32;
+        for corner in corners {
+            self.positions.push([corner.x as f32, corner.y as f32, corner.z as f32]);
+            self.normals.push([normal.x as f32, normal.y as f32, normal.z as f32]);
+        }
+        self.triangles.push([first, first + 1, first + 2]);
     }
-    (vertices, triangles)
 }
 
 /// Body-frame origin and exhaust direction of each jet's plume (illustrative placement:
@@ -541,10 +604,21 @@ mod tests {
     }
 
     #[test]
-    fn the_cone_mesh_is_closed() {
-        let (vertices, triangles) = cone_mesh(1.25, 2.0);
-        assert_eq!(vertices.len(), 34);
-        assert_eq!(triangles.len(), 64);
-        assert!(triangles.iter().flatten().all(|&i| (i as usize) < vertices.len()));
+    fn the_cone_mesh_faces_outwards() {
+        let cone = cone_mesh(1.25, 2.0);
+        assert_eq!(cone.triangles.len(), 64);
+        assert!(cone.triangles.iter().flatten().all(|&i| (i as usize) < cone.positions.len()));
+        // The base faces forward (+x), the sides away from the axis.
+        for (triangle, _) in cone.triangles.iter().zip(0..) {
+            let [a, b, c] = triangle.map(|i| Vector3::from(cone.positions[i as usize]).cast::<f64>());
+            let centroid = (a + b + c) / 3.0;
+            let n = Vector3::from(cone.normals[triangle[0] as usize]).cast::<f64>();
+            let outward = if centroid.x.abs() < 1e-6 {
+                Vector3::x()
+            } else {
+                Vector3::new(0.0, centroid.y, centroid.z)
+            };
+            assert!(n.dot(&outward) > 0.0, "{triangle:?}");
+        }
     }
 }

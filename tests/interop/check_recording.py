@@ -3,8 +3,8 @@
 
 Usage: check_recording.py RRD CSV SUMMARY_JSON
 
-Exits 0 when every check passes; otherwise prints what differs and exits 1 (2 for bad usage
-or unreadable input). Needs the official reader pinned to the writer's version:
+Exits 0 when every check passes; otherwise prints what differs (or why an input cannot be
+read) and exits 1; bad usage exits 2. Needs the official reader pinned to the writer's version:
 `.ci/setup-python` installs rerun-sdk[datafusion]==0.36.3 into .venv.
 
 What is checked (the recording is read with the official dataframe reader, as a user would):
@@ -16,15 +16,17 @@ What is checked (the recording is read with the official dataframe reader, as a 
   d. firings logged per jet + stuck-on events = the summary's pulse count;
   e. /scenario and /summary are static TextDocuments with text.
 
-How the reader treats rows at equal times (measured on 0.36.3, see the interop notes): the
-dataframe gives ONE row per distinct index value per entity, the row with the highest RowId,
-i.e. the one logged last; earlier rows at that time are hidden. That is exactly "the state
+How the reader treats rows at equal times (measured on rerun-sdk 0.36.3; the edge-order case
+of make_fake_recording.py depends on it): the dataframe gives ONE row per distinct index
+value per entity, the row with the highest RowId, i.e. the one logged last, whatever chunk
+it is in; earlier rows at that time are hidden. That is exactly "the state
 after everything logged at t", which check c needs. Checks b and d also count the raw rows
 (chunk by chunk), so a duplicate the dataframe hides is still caught.
 """
 
 from __future__ import annotations
 
+import bisect
 import csv
 import json
 import math
@@ -40,6 +42,15 @@ from rerun.experimental import ChunkStore, RrdReader
 TIMELINE = "sim_time"
 SCALAR = "Scalars:scalars"
 JETS = ["roll+", "roll-", "transverse+", "transverse-"]
+# A jet's entities live under /jets/<folder>/. The planned layout names the folder after the
+# jet (`/jets/roll+/on`, stored escaped as `/jets/roll\+/on`); src/record/rerun.rs spells it
+# out (`/jets/roll_plus/on`). Either is accepted, whichever the recording has.
+JET_FOLDERS = {
+    "roll+": ("roll+", "roll_plus"),
+    "roll-": ("roll-", "roll_minus"),
+    "transverse+": ("transverse+", "transverse_plus"),
+    "transverse-": ("transverse-", "transverse_minus"),
+}
 
 # (entity, CSV column) for the series compared value by value (check b).
 COMPARED_SERIES = [
@@ -70,10 +81,10 @@ REQUIRED_SCALARS = [
     "/control/torque/transverse_cmd_n_m",
     "/control/torque/transverse_n_m",
     "/control/propellant_kg",
-] + [f"/jets/{jet}/on" for jet in JETS]
-# Not required: a jet that never fires has no firing rows, so Rerun has no such entity.
-# Check d still demands the right number of rows for each jet that did fire.
-OPTIONAL_SCALARS = [f"/jets/{jet}/{name}" for jet in JETS for name in ("firing_duration_s", "firing_impulse_n_s")]
+]
+# Of a jet's entities (on, firing_duration_s, firing_impulse_n_s) only `on` must exist: a
+# jet that never fires may have no rows at all (check c then takes it as off throughout, and
+# check d counts zero firings).
 STATIC_DOCUMENTS = ["/scenario", "/summary"]
 TEXT_LOG = "/log"
 
@@ -99,6 +110,19 @@ def same_float(a: float, b: float) -> bool:
 
 def show(x: float) -> str:
     return f"{x!r} (0x{bits(x):016x})"
+
+
+def jet_folders(present: set[str]) -> dict[str, str]:
+    """`/jets/<folder>` of each jet, in the spelling this recording uses (see JET_FOLDERS)."""
+
+    def folder(jet: str) -> str:
+        for name in JET_FOLDERS[jet]:
+            prefix = entity(f"/jets/{name}") + "/"
+            if any(path.startswith(prefix) for path in present):
+                return f"/jets/{name}"
+        return f"/jets/{JET_FOLDERS[jet][0]}"  # absent: report the planned name
+
+    return {jet: folder(jet) for jet in JETS}
 
 
 def seconds(ns: int) -> float:
@@ -147,6 +171,9 @@ def read_csv(path: str) -> Csv:
     if not rows:
         raise ValueError(f"{path}: empty file")
     header, body = rows[0], rows[1:]
+    for number, row in enumerate(body, start=2):
+        if len(row) != len(header):
+            raise ValueError(f"{path}:{number}: {len(row)} fields, the header has {len(header)}")
     columns = {name.strip(): [row[i].strip() for row in body] for i, name in enumerate(header)}
     if "time_s" not in columns:
         raise ValueError(f"{path}: no time_s column in the header {header}")
@@ -166,16 +193,16 @@ class Series:
     values: list[float | None]  # None: a row without exactly one scalar
 
 
-def read_series(store: ChunkStore, path: str) -> tuple[Series, pa.DataType]:
-    """The dataframe view of one scalar entity, sorted by time; also sim_time's Arrow type."""
+def read_series(store: ChunkStore, path: str) -> Series:
+    """The dataframe view of one scalar entity on sim_time, sorted by time."""
     table = store.reader(index=TIMELINE, contents=[entity(path)]).to_arrow_table()
     column = f"{entity(path)}:{SCALAR}"
     if column not in table.column_names:
-        return Series([], []), table.schema.field(TIMELINE).type
+        return Series([], [])
     times = pc.cast(table[TIMELINE], pa.int64()).to_pylist()  # durations as integer ns
     values = [v[0] if v is not None and len(v) == 1 else None for v in table[column].to_pylist()]
-    rows = sorted(zip(times, values), key=lambda row: row[0])
-    return Series([t for t, _ in rows], [v for _, v in rows]), table.schema.field(TIMELINE).type
+    rows = sorted(zip(times, values), key=lambda row: row[0])  # the reader does not promise order
+    return Series([t for t, _ in rows], [v for _, v in rows])
 
 
 def raw_row_count(store: ChunkStore, path: str) -> int:
@@ -193,16 +220,19 @@ def raw_row_count(store: ChunkStore, path: str) -> int:
 # ----- checks -----
 
 
-def check_layout(store: ChunkStore, report: Report) -> None:
-    """a. sim_time is a nanosecond-duration timeline; the entities have the right archetypes."""
+def check_layout(store: ChunkStore, jets: dict[str, str], report: Report) -> bool:
+    """a. sim_time is a nanosecond-duration timeline; the entities have the right archetypes.
+
+    Returns whether sim_time exists, since checks b and c cannot be run without it.
+    """
     schema = store.schema()
     timelines = [c.name for c in schema.index_columns()]
-    if TIMELINE not in timelines:
+    has_timeline = TIMELINE in timelines
+    if not has_timeline:
         report.fail("a/timeline", f"no `{TIMELINE}` timeline; the recording has {timelines}")
-    else:
-        _, time_type = read_series(store, "/attitude/alpha_rad")
-        if time_type != pa.duration("ns"):
-            report.fail("a/timeline", f"`{TIMELINE}` is {time_type}, expected a duration (duration[ns])")
+    elif (time_type := pa.schema(schema).field(TIMELINE).type) != pa.duration("ns"):
+        # The Schema exports as Arrow; a duration timeline is Arrow duration[ns].
+        report.fail("a/timeline", f"`{TIMELINE}` is {time_type}, expected a duration (duration[ns])")
 
     present = set(schema.entity_paths())
     for path in REQUIRED_SCALARS:
@@ -210,11 +240,12 @@ def check_layout(store: ChunkStore, report: Report) -> None:
             report.fail("a/entities", f"missing {path}")
         elif schema.column_for(entity(path), SCALAR) is None:
             report.fail("a/entities", f"{path} has no {SCALAR} column (not rr.Scalars)")
-    for path in OPTIONAL_SCALARS:
-        if entity(path) in present and schema.column_for(entity(path), SCALAR) is None:
-            report.fail("a/entities", f"{path} has no {SCALAR} column (not rr.Scalars)")
-    if schema.column_for(TEXT_LOG, "TextLog:text") is None:
+    for folder in jets.values():
+        if entity(f"{folder}/on") not in present:
+            report.fail("a/entities", f"missing {folder}/on")
+    if schema.column_for(entity(TEXT_LOG), "TextLog:text") is None:
         report.fail("a/entities", f"missing {TEXT_LOG} (TextLog)")
+    return has_timeline
 
 
 def check_series(store: ChunkStore, data: Csv, report: Report) -> None:
@@ -228,8 +259,12 @@ def check_series(store: ChunkStore, data: Csv, report: Report) -> None:
         if name not in data.columns:
             report.fail(check, f"the CSV has no {name} column")
             continue
-        expected = {bits(t): v for t, v in zip(data.times, data.floats(name))}
-        series, _ = read_series(store, path)
+        try:
+            expected = {bits(t): v for t, v in zip(data.times, data.floats(name))}
+        except ValueError as e:
+            report.fail(check, f"the CSV's {name} column: {e}")
+            continue
+        series = read_series(store, path)
         seen = set()
         for ns, value in zip(series.times_ns, series.values):
             t = seconds(ns)
@@ -249,44 +284,40 @@ def check_series(store: ChunkStore, data: Csv, report: Report) -> None:
             report.fail(check, f"{raw} rows logged, the CSV has {len(csv_times)} samples")
 
 
-def jet_state_at(series: Series, t_ns: int) -> float:
-    """Value of the last row at or before t (the reader already kept the last row per time).
+def jet_state(series: Series, edge_times_s: list[float], t: float) -> float:
+    """A jet's state at CSV time t: the value of its last row at or before t.
 
-    Before the first row a jet is off: jets start off, and an edge at t = 0 is logged at 0.
+    The reader already kept only the last row logged at each time, so that row is the state
+    after every edge at that time. Before the first row a jet is off (jets start off).
+    `edge_times_s` is seconds() of series.times_ns: comparing seconds is comparing ns,
+    since seconds() is increasing and one-to-one on simulator times.
     """
-    state = 0.0
-    for ns, value in zip(series.times_ns, series.values):  # sorted by time
-        if ns > t_ns:
-            break
-        state = value
-    return state
+    i = bisect.bisect_right(edge_times_s, t)
+    return series.values[i - 1] if i > 0 else 0.0
 
 
-def check_jets(store: ChunkStore, data: Csv, report: Report) -> None:
+def check_jets(store: ChunkStore, jets: dict[str, str], data: Csv, report: Report) -> None:
     """c. Each CSV row's 0/1 jet column equals the jet's on-series as a step function."""
-    for jet in JETS:
-        check = f"c/jets/{jet}/on"
+    for jet, folder in jets.items():
+        check = f"c{folder}/on"
         if jet not in data.columns:
             report.fail(check, f"the CSV has no `{jet}` column")
             continue
-        series, _ = read_series(store, f"/jets/{jet}/on")
-        bad = [(ns, v) for ns, v in zip(series.times_ns, series.values) if v not in (0.0, 1.0)]
-        for ns, v in bad:
-            report.fail(check, f"row at {ns} ns is {v!r}, not 0 or 1")
-        # Walk both in time order (O(rows)); jet_state_at states the rule for one time.
-        rows = sorted(zip(data.times, data.columns[jet]))
-        i, state = 0, 0.0
-        for t, text in rows:
-            while i < len(series.times_ns) and seconds(series.times_ns[i]) <= t:
-                state = series.values[i]
-                i += 1
+        series = read_series(store, f"{folder}/on")
+        for ns, v in zip(series.times_ns, series.values):
+            if v not in (0.0, 1.0):
+                report.fail(check, f"row at {ns} ns is {v!r}, not 0 or 1")
+        edge_times_s = [seconds(ns) for ns in series.times_ns]
+        for t, text in zip(data.times, data.columns[jet]):
             if text not in ("0", "1"):
                 report.fail(check, f"CSV t = {t!r} s: `{text}` is not 0 or 1")
-            elif float(text) != state:
+                continue
+            state = jet_state(series, edge_times_s, t)
+            if float(text) != state:
                 report.fail(check, f"t = {t!r} s: CSV {text}, recording state {state!r}")
 
 
-def check_firings(store: ChunkStore, summary: dict, report: Report) -> None:
+def check_firings(store: ChunkStore, jets: dict[str, str], summary: dict, report: Report) -> None:
     """d. Logged firings + stuck-on events = the summary's pulse count, per jet.
 
     A jet that sticks on starts a firing with no planned duration, which is not logged as a
@@ -300,12 +331,12 @@ def check_firings(store: ChunkStore, summary: dict, report: Report) -> None:
     if not isinstance(stuck, dict):
         report.fail("d/summary", f"`stuck_on_events` should be an object keyed by jet, got {stuck!r}")
         return
-    for jet in JETS:
-        logged = raw_row_count(store, f"/jets/{jet}/firing_duration_s")
+    for jet, folder in jets.items():
+        logged = raw_row_count(store, f"{folder}/firing_duration_s")
         expected = pulses.get(jet)
         if logged + stuck.get(jet, 0) != expected:
             report.fail(
-                f"d/jets/{jet}/firing_duration_s",
+                f"d{folder}/firing_duration_s",
                 f"{logged} rows + {stuck.get(jet, 0)} stuck-on events != pulses[{jet!r}] = {expected!r}",
             )
 
@@ -342,22 +373,23 @@ def main(argv: list[str]) -> int:
         data = read_csv(csv_path)
         with open(summary_path) as f:
             summary = json.load(f)
-    except (OSError, ValueError) as e:
-        print(f"check_recording: cannot read the inputs: {e}", file=sys.stderr)
-        return 2
+    except (OSError, ValueError, RuntimeError) as e:  # the reader raises ValueError/RuntimeError
+        print(f"FAIL: cannot read the inputs: {e}")
+        return 1
 
     report = Report()
-    check_layout(store, report)
-    check_series(store, data, report)
-    check_jets(store, data, report)
-    check_firings(store, summary, report)
+    jets = jet_folders(set(store.schema().entity_paths()))
+    if check_layout(store, jets, report):
+        check_series(store, data, report)
+        check_jets(store, jets, data, report)
+    check_firings(store, jets, summary, report)
     check_documents(store, report)
 
     if report.failures:
         report.print()
         return 1
     print(f"OK: {rrd_path}: {len(data.times)} samples, {len(COMPARED_SERIES)} series bit-exact, "
-          f"{len(JETS)} jets consistent, pulse counts and static documents match")
+          f"jets ({', '.join(jets.values())}) consistent, pulse counts and static documents match")
     return 0
 
 
