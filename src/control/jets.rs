@@ -130,6 +130,8 @@ pub struct Jet {
     pub pulse_end_ns: Option<i64>,
     /// Firings: one per control period (or manual command) that fired it, one when it sticks.
     pub pulses: u64,
+    /// Times it got stuck on (each also counts as a pulse).
+    pub stuck_events: u64,
     pub on_ns: i64,
     pub impulse_n_s: f64,
 }
@@ -199,7 +201,9 @@ impl JetBank {
     /// Sets a jet's fault; a failure cuts a pulse in progress.
     pub fn set_fault(&mut self, id: JetId, fault: JetFault) {
         let jet = self.get_mut(id);
-        if fault == JetFault::StuckOn && !jet.is_on() {
+        if fault == JetFault::StuckOn && jet.fault != JetFault::StuckOn {
+            // Sticking on is a firing of its own (of no planned duration).
+            jet.stuck_events += 1;
             jet.pulses += 1;
         }
         if fault == JetFault::FailedOff {

@@ -86,6 +86,8 @@ pub struct Summary {
     pub phase_rate_too_slow_at_s: Option<f64>,
     pub model_branch_left_at_s: Option<f64>,
     pub pulses: BTreeMap<String, u64>,
+    /// Times each jet got stuck on (each also counted in `pulses`).
+    pub stuck_on_events: BTreeMap<String, u64>,
     pub jet_on_time_s: BTreeMap<String, f64>,
     pub propellant_kg_per_jet: BTreeMap<String, f64>,
     pub propellant_kg: f64,
@@ -163,6 +165,10 @@ impl Summary {
             pulses: JetId::ALL
                 .iter()
                 .map(|&jet| (jet.name().to_string(), sim.jets().get(jet).pulses))
+                .collect(),
+            stuck_on_events: JetId::ALL
+                .iter()
+                .map(|&jet| (jet.name().to_string(), sim.jets().get(jet).stuck_events))
                 .collect(),
             jet_on_time_s: per_jet(&|jet| seconds(sim.jets().get(jet).on_ns)),
             propellant_kg_per_jet: per_jet(&|jet| sim.propellant_kg_of(jet)),
