@@ -41,6 +41,9 @@ pub enum Command {
     /// Compare fixed- and variable-step Euler against a high-accuracy reference solution
     #[command(after_help = EXIT_CODES)]
     Compare(CompareArgs),
+    /// Re-run a console flight's journal headless, to a bit-identical result
+    #[command(after_help = EXIT_CODES)]
+    Replay(ReplayArgs),
     /// List the built-in scenarios
     Scenarios,
 }
@@ -94,14 +97,27 @@ pub struct SimArgs {
     pub output: OutputArgs,
 }
 
-#[derive(Debug, Args)]
+#[derive(Debug, Args, Default)]
 pub struct RunArgs {
     /// A scenario file or built-in name (default: bakry2022)
-    #[arg(value_name = "SCENARIO", default_value = crate::scenario::builtin::DEFAULT)]
-    pub scenario: String,
+    #[arg(value_name = "SCENARIO", conflicts_with = "replay")]
+    pub scenario: Option<String>,
     /// Override any scenario key (repeatable)
-    #[arg(long = "set", value_name = "KEY=VALUE")]
+    #[arg(long = "set", value_name = "KEY=VALUE", conflicts_with = "replay")]
     pub set: Vec<String>,
+    /// Play a journal back in the console (the operator can take over with `t`)
+    #[arg(long, value_name = "JOURNAL")]
+    pub replay: Option<PathBuf>,
+    /// Output flags (used as `descent sim` uses them; the CSV/JSON ones when there is no terminal)
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct ReplayArgs {
+    /// A journal written by the console (*.journal.toml)
+    #[arg(value_name = "JOURNAL")]
+    pub journal: PathBuf,
     #[command(flatten)]
     pub output: OutputArgs,
 }

@@ -14,6 +14,10 @@ use crate::sim::{Observer, Summary};
 
 /// An observer that writes somewhere and must be closed.
 pub trait Recorder: Observer {
+    /// Keeps a named document (e.g. the console's journal) with the run, if the output
+    /// has a place for one.
+    fn attach_document(&mut self, _name: &str, _text: &str) {}
+
     /// Writes what is buffered and closes the output; called once, after the run.
     fn finish(&mut self, summary: &Summary) -> std::io::Result<()>;
 }

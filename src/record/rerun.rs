@@ -545,6 +545,14 @@ impl Observer for RerunRecorder {
 }
 
 impl Recorder for RerunRecorder {
+    /// A static text document at `/<name>` (the journal goes to `/journal`).
+    fn attach_document(&mut self, name: &str, text: &str) {
+        let Some(rec) = self.stream() else { return };
+        let document = rerun::TextDocument::from_markdown(format!("```toml\n{text}\n```"));
+        let result = rec.log_static(format!("/{name}"), &document);
+        self.keep_error(result);
+    }
+
     fn finish(&mut self, summary: &Summary) -> std::io::Result<()> {
         self.flush_columns();
         if let Some(rec) = self.rec.take() {

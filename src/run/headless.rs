@@ -1,5 +1,6 @@
-//! `descent sim`: a scenario run headless as fast as possible, with a progress bar on a
-//! terminal, recorders for the outputs asked for, and the summary at the end.
+//! `descent sim` and `descent replay`: a scenario (and a journal's commands) run headless
+//! as fast as possible, with a progress bar on a terminal, the outputs asked for, and the
+//! summary at the end.
 
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -10,26 +11,43 @@ use crate::cli::OutputArgs;
 use crate::integrate::ticks;
 use crate::scenario::Scenario;
 use crate::sim::Sim;
+use crate::sim::journal::Replayer;
 
 /// Simulated time between two looks at the interrupt flag and the progress bar.
 const CHUNK_S: f64 = 0.05;
 
-/// `descent` with no arguments: the built-in default scenario.
-pub fn run_default() -> Result<Outcome, Failure> {
-    let scenario = super::load_scenario(crate::scenario::builtin::DEFAULT, &[])?;
-    run(scenario, &OutputArgs::default())
-}
-
 /// Runs `scenario` to its end and reports as `output` asks.
 pub fn run(scenario: Scenario, output: &OutputArgs) -> Result<Outcome, Failure> {
+    fly(scenario, output, None)
+}
+
+/// `descent replay JOURNAL`: the journal's scenario with its commands at their ticks.
+pub fn replay(journal_path: &std::path::Path, output: &OutputArgs) -> Result<Outcome, Failure> {
+    let (scenario, replayer) = super::load_journal(journal_path)?;
+    fly(scenario, output, Some(replayer))
+}
+
+fn fly(scenario: Scenario, output: &OutputArgs, mut replayer: Option<Replayer>) -> Result<Outcome, Failure> {
+    let expected = replayer.as_ref().and_then(|r| r.expected.clone());
     let outputs = super::output::open(&scenario, output, RecordByDefault::Yes)?;
     let mut recorders = outputs.recorders;
     interrupt::install();
     let mut sim = Sim::new(scenario);
     let progress = progress_bar(&sim, output);
     let chunk_ns = ticks(CHUNK_S);
+    let mut journal_error = None;
     while sim.is_running() {
-        let target = sim.t_ns().saturating_add(chunk_ns);
+        if let Some(replayer) = &mut replayer
+            && let Err(e) = replayer.apply_due(&mut sim, &mut recorders)
+        {
+            journal_error = Some(e);
+            sim.interrupt(&mut recorders);
+            break;
+        }
+        let mut target = sim.t_ns().saturating_add(chunk_ns);
+        if let Some(next) = replayer.as_ref().and_then(Replayer::next_tick) {
+            target = target.min(next);
+        }
         sim.advance_to(target, &mut recorders);
         if sim.is_running() && interrupt::requested() {
             sim.interrupt(&mut recorders);
@@ -60,6 +78,22 @@ pub fn run(scenario: Scenario, output: &OutputArgs) -> Result<Outcome, Failure> 
         }
         for note in &outputs.notes {
             eprintln!("descent: {note}");
+        }
+    }
+    if let Some(e) = journal_error {
+        return Err(Failure::running(anyhow::Error::new(e).context("the journal does not replay")));
+    }
+    // A replay the user stopped (Ctrl-C) is not expected to match.
+    if let Some(expected) = expected.filter(|_| !interrupt::requested()) {
+        let differences = expected.differences(&summary);
+        if !differences.is_empty() {
+            let list = differences.join("; ");
+            return Err(Failure::running(anyhow::anyhow!(
+                "the replay differs from the journal's flight: {list}"
+            )));
+        }
+        if !output.quiet {
+            eprintln!("descent: the replay matches the journal's flight bit for bit");
         }
     }
     let outcome = Outcome::of_run(sim.status(), &summary)?;

@@ -65,11 +65,8 @@ impl Failure {
 
 pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
     match cli.command {
-        None => headless::run_default(),
-        Some(Command::Run(args)) => {
-            let scenario = load_scenario(&args.scenario, &args.set)?;
-            headless::run(scenario, &args.output)
-        }
+        None => crate::tui::run(&crate::cli::RunArgs::default()),
+        Some(Command::Run(args)) => crate::tui::run(&args),
         Some(Command::Sim(args)) => {
             let scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
             headless::run(scenario, &args.output)
@@ -83,6 +80,7 @@ pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
             let scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
             compare::run(&scenario, args.json)
         }
+        Some(Command::Replay(args)) => headless::replay(&args.journal, &args.output),
         Some(Command::Scenarios) => {
             print(&report::scenario_list())?;
             Ok(Outcome::Done)
@@ -100,6 +98,22 @@ pub fn print(text: &str) -> Result<(), Failure> {
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
         Err(e) => Err(Failure::running(anyhow::Error::new(e).context("writing to stdout"))),
     }
+}
+
+/// Reads a journal file and the scenario it flew (errors exit 2).
+pub fn load_journal(path: &std::path::Path) -> Result<(Scenario, crate::sim::journal::Replayer), Failure> {
+    use crate::sim::journal::{Journal, Replayer};
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Failure::setup(anyhow::anyhow!("{}: cannot read: {e}", path.display())))?;
+    let journal =
+        Journal::from_toml(&text).map_err(|e| Failure::setup(anyhow::anyhow!("{}: {e}", path.display())))?;
+    let overrides =
+        journal.parsed_overrides().map_err(|e| Failure::setup(anyhow::anyhow!("{}: {e}", path.display())))?;
+    let scenario = crate::scenario::from_source(journal.source(), &overrides)
+        .map_err(|e| Failure::setup(anyhow::anyhow!("{}: the journal's scenario: {e}", path.display())))?;
+    let replayer =
+        Replayer::new(&journal).map_err(|e| Failure::setup(anyhow::anyhow!("{}: {e}", path.display())))?;
+    Ok((scenario, replayer))
 }
 
 /// Loads a scenario argument with its `--set` overrides (errors exit 2).

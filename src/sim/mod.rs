@@ -3,6 +3,7 @@
 //! [`Sim::advance_to`] and [`Sim::apply`], so they all produce the same samples.
 
 mod command;
+pub mod journal;
 mod observer;
 mod physics;
 pub mod stats;

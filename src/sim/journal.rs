@@ -1,0 +1,442 @@
+//! The journal of a flight: the scenario it flew (its full text and overrides) and every
+//! operator command with the tick it took effect at, so that replaying it reproduces the
+//! flight bit for bit. Serialised as TOML (`*.journal.toml`).
+
+use serde::{Deserialize, Serialize};
+
+use super::{Command, JournalEntry, Observer, Sim, Status};
+use crate::control::{ControlMode, JetFault, JetId};
+use crate::scenario::{KeyPath, Override, Scenario, ScenarioError, Source};
+
+/// Version of the journal format.
+pub const JOURNAL_VERSION: u32 = 1;
+
+/// A journal as written to disk.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Journal {
+    pub version: u32,
+    /// The scenario's name (for messages).
+    pub scenario: String,
+    /// Where the scenario came from: `built-in:NAME` or the file's path.
+    pub origin: String,
+    /// The `--set` overrides the flight started with, as typed.
+    #[serde(default)]
+    pub overrides: Vec<String>,
+    /// When the flight was flown (UTC, RFC 3339), for people.
+    #[serde(default)]
+    pub created: String,
+    /// The tick the flight ended at when the operator quit before its natural end.
+    pub interrupted_at_ns: Option<i64>,
+    /// The scenario file's text, so the journal replays without it.
+    pub scenario_toml: String,
+    /// How the flight ended, so a replay can check itself against it.
+    pub expected: Option<Expected>,
+    #[serde(default, rename = "command")]
+    pub commands: Vec<JournalLine>,
+}
+
+/// The end of the flown flight, to the bit: what a replay must reproduce.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Expected {
+    pub end_reason: String,
+    pub end_time_s: f64,
+    pub end_altitude_m: f64,
+    pub alpha_end_rad: f64,
+    pub omega_x_end_rad_s: f64,
+    pub propellant_kg: f64,
+    pub steps: u64,
+    pub rhs_evaluations: u64,
+}
+
+impl Expected {
+    pub fn of(summary: &super::Summary) -> Self {
+        Self {
+            end_reason: summary.end_reason.clone(),
+            end_time_s: summary.end_time_s,
+            end_altitude_m: summary.end_altitude_m,
+            alpha_end_rad: summary.alpha_end_rad,
+            omega_x_end_rad_s: summary.omega_x_end_rad_s,
+            propellant_kg: summary.propellant_kg,
+            steps: summary.steps,
+            rhs_evaluations: summary.rhs_evaluations,
+        }
+    }
+
+    /// What differs between this and `summary` (empty when the replay matches bit for bit).
+    pub fn differences(&self, summary: &super::Summary) -> Vec<String> {
+        let actual = Self::of(summary);
+        let mut out = Vec::new();
+        let mut float = |name: &str, want: f64, got: f64| {
+            if want.to_bits() != got.to_bits() {
+                out.push(format!("{name}: journal {want:e}, replay {got:e}"));
+            }
+        };
+        float("end_time_s", self.end_time_s, actual.end_time_s);
+        float("end_altitude_m", self.end_altitude_m, actual.end_altitude_m);
+        float("alpha_end_rad", self.alpha_end_rad, actual.alpha_end_rad);
+        float("omega_x_end_rad_s", self.omega_x_end_rad_s, actual.omega_x_end_rad_s);
+        float("propellant_kg", self.propellant_kg, actual.propellant_kg);
+        if self.end_reason != actual.end_reason {
+            out.push(format!("end_reason: journal {}, replay {}", self.end_reason, actual.end_reason));
+        }
+        if (self.steps, self.rhs_evaluations) != (actual.steps, actual.rhs_evaluations) {
+            out.push(format!(
+                "steps/rhs evaluations: journal {}/{}, replay {}/{}",
+                self.steps, self.rhs_evaluations, actual.steps, actual.rhs_evaluations
+            ));
+        }
+        out
+    }
+}
+
+/// One command in the journal (`deny_unknown_fields` does not combine with the flattened
+/// action, so unknown keys of a command line are ignored).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JournalLine {
+    pub t_ns: i64,
+    #[serde(flatten)]
+    pub action: Action,
+}
+
+/// A command as the journal spells it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "action", rename_all = "snake_case")]
+pub enum Action {
+    JetFault { jet: String, fault: FaultName },
+    Control { mode: ControlMode },
+    Set { key: String, value: toml::Value },
+    Fire { jet: String, duration_ns: i64 },
+    Mark { note: String },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FaultName {
+    Nominal,
+    FailedOff,
+    StuckOn,
+}
+
+impl From<JetFault> for FaultName {
+    fn from(fault: JetFault) -> Self {
+        match fault {
+            JetFault::Nominal => FaultName::Nominal,
+            JetFault::FailedOff => FaultName::FailedOff,
+            JetFault::StuckOn => FaultName::StuckOn,
+        }
+    }
+}
+
+impl From<FaultName> for JetFault {
+    fn from(fault: FaultName) -> Self {
+        match fault {
+            FaultName::Nominal => JetFault::Nominal,
+            FaultName::FailedOff => JetFault::FailedOff,
+            FaultName::StuckOn => JetFault::StuckOn,
+        }
+    }
+}
+
+impl From<&Command> for Action {
+    fn from(command: &Command) -> Self {
+        match command {
+            Command::SetJetFault { jet, fault } => {
+                Action::JetFault { jet: jet.name().into(), fault: (*fault).into() }
+            }
+            Command::SetControl(mode) => Action::Control { mode: *mode },
+            Command::Set { key, value } => Action::Set { key: key.to_string(), value: value.clone() },
+            Command::Fire { jet, duration_ns } => {
+                Action::Fire { jet: jet.name().into(), duration_ns: *duration_ns }
+            }
+            Command::Mark { note } => Action::Mark { note: note.clone() },
+        }
+    }
+}
+
+/// Why a journal cannot be replayed.
+#[derive(Debug, thiserror::Error)]
+pub enum JournalError {
+    #[error("not a journal: {0}")]
+    Format(String),
+    #[error("journal version {0} is not supported (this build reads version {JOURNAL_VERSION})")]
+    Version(u32),
+    #[error("command {index} (t = {t_ns} ns): {message}")]
+    Command { index: usize, t_ns: i64, message: String },
+    #[error("the journal's scenario: {0}")]
+    Scenario(#[from] ScenarioError),
+}
+
+impl Action {
+    /// The command this line stands for.
+    pub fn to_command(&self) -> Result<Command, String> {
+        let jet = |name: &str| JetId::from_name(name).ok_or_else(|| format!("unknown jet `{name}`"));
+        Ok(match self {
+            Action::JetFault { jet: name, fault } => {
+                Command::SetJetFault { jet: jet(name)?, fault: (*fault).into() }
+            }
+            Action::Control { mode } => Command::SetControl(*mode),
+            Action::Set { key, value } => Command::Set { key: KeyPath::parse(key)?, value: value.clone() },
+            Action::Fire { jet: name, duration_ns } => {
+                Command::Fire { jet: jet(name)?, duration_ns: *duration_ns }
+            }
+            Action::Mark { note } => Command::Mark { note: note.clone() },
+        })
+    }
+}
+
+impl Journal {
+    /// An empty journal for a flight of `scenario`, as the flight starts (a scenario changed
+    /// by `set` commands during the flight carries them as overrides: not what to replay).
+    pub fn new(scenario: &Scenario, created: String) -> Self {
+        Self {
+            version: JOURNAL_VERSION,
+            scenario: scenario.name.clone(),
+            origin: scenario.source.label(),
+            overrides: scenario.overrides.iter().map(|o| o.text.clone()).collect(),
+            created,
+            interrupted_at_ns: None,
+            scenario_toml: scenario.source.text.clone(),
+            expected: None,
+            commands: Vec::new(),
+        }
+    }
+
+    /// Takes over a simulation's journal entries.
+    pub fn record(&mut self, entries: &[JournalEntry]) {
+        self.commands =
+            entries.iter().map(|e| JournalLine { t_ns: e.t_ns, action: Action::from(&e.command) }).collect();
+    }
+
+    pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
+        let body = toml::to_string(self)?;
+        Ok(format!(
+            "# descent flight journal: replay it with `descent replay FILE` (headless) or\n# `descent run --replay FILE` (in the console).\n{body}"
+        ))
+    }
+
+    pub fn from_toml(text: &str) -> Result<Self, JournalError> {
+        let journal: Journal =
+            toml::from_str(text).map_err(|e| JournalError::Format(e.message().to_string()))?;
+        if journal.version != JOURNAL_VERSION {
+            return Err(JournalError::Version(journal.version));
+        }
+        Ok(journal)
+    }
+
+    /// The scenario source this journal flew (its text, under its original label).
+    pub fn source(&self) -> Source {
+        let origin = match self.origin.strip_prefix("built-in:") {
+            Some(name) => match crate::scenario::builtin::scenario(name) {
+                Some(b) => crate::scenario::Origin::Builtin(b.name),
+                None => crate::scenario::Origin::File(self.origin.clone().into()),
+            },
+            None => crate::scenario::Origin::File(self.origin.clone().into()),
+        };
+        Source { origin, text: self.scenario_toml.clone() }
+    }
+
+    /// The overrides, parsed.
+    pub fn parsed_overrides(&self) -> Result<Vec<Override>, JournalError> {
+        self.overrides
+            .iter()
+            .map(|o| Override::parse(o).map_err(|e| JournalError::Format(format!("override `{o}`: {e}"))))
+            .collect()
+    }
+
+    /// The commands, parsed, with their ticks.
+    pub fn parsed_commands(&self) -> Result<Vec<(i64, Command)>, JournalError> {
+        let mut previous = 0;
+        self.commands
+            .iter()
+            .enumerate()
+            .map(|(index, line)| {
+                let fail = |message: String| JournalError::Command { index, t_ns: line.t_ns, message };
+                if line.t_ns < previous {
+                    return Err(fail("commands must be in time order".into()));
+                }
+                previous = line.t_ns;
+                line.action.to_command().map(|c| (line.t_ns, c)).map_err(fail)
+            })
+            .collect()
+    }
+}
+
+/// Applies journal commands to a simulation as it reaches their ticks.
+pub struct Replayer {
+    commands: Vec<(i64, Command)>,
+    next: usize,
+    interrupted_at_ns: Option<i64>,
+    /// The flown flight's end, if the journal recorded it.
+    pub expected: Option<Expected>,
+}
+
+impl Replayer {
+    pub fn new(journal: &Journal) -> Result<Self, JournalError> {
+        Ok(Self {
+            commands: journal.parsed_commands()?,
+            next: 0,
+            interrupted_at_ns: journal.interrupted_at_ns,
+            expected: journal.expected.clone(),
+        })
+    }
+
+    /// The tick of the next command (or of the recorded quit), if any remains.
+    pub fn next_tick(&self) -> Option<i64> {
+        self.commands.get(self.next).map(|(t, _)| *t).or(self.interrupted_at_ns)
+    }
+
+    /// Whether every command has been applied.
+    pub fn is_done(&self) -> bool {
+        self.next >= self.commands.len()
+    }
+
+    /// Applies the commands due at the simulation's current tick; ends the flight where the
+    /// operator quit. A command whose tick the simulation stepped past means the journal
+    /// does not belong to this scenario (or this build).
+    pub fn apply_due<O: Observer + ?Sized>(
+        &mut self,
+        sim: &mut Sim,
+        observer: &mut O,
+    ) -> Result<(), JournalError> {
+        while let Some((t_ns, command)) = self.commands.get(self.next) {
+            if *t_ns > sim.t_ns() {
+                break;
+            }
+            let index = self.next;
+            if *t_ns < sim.t_ns() {
+                let message =
+                    format!("the flight reached t = {} ns without a step boundary there", sim.t_ns());
+                return Err(JournalError::Command { index, t_ns: *t_ns, message });
+            }
+            sim.apply(command.clone(), observer).map_err(|e| JournalError::Command {
+                index,
+                t_ns: *t_ns,
+                message: e.to_string(),
+            })?;
+            self.next += 1;
+        }
+        if self.is_done() && self.interrupted_at_ns.is_some_and(|t| sim.t_ns() >= t) {
+            sim.interrupt(observer);
+        }
+        Ok(())
+    }
+
+    /// Stops applying the journal (the operator takes over).
+    pub fn take_over(&mut self) {
+        self.next = self.commands.len();
+        self.interrupted_at_ns = None;
+        self.expected = None;
+    }
+
+    /// Replays everything, headless, to the end of the flight.
+    pub fn run<O: Observer + ?Sized>(mut self, sim: &mut Sim, observer: &mut O) -> Result<(), JournalError> {
+        self.apply_due(sim, observer)?;
+        while *sim.status() == Status::Running {
+            match self.next_tick() {
+                Some(t) => {
+                    sim.advance_to(t, observer);
+                    self.apply_due(sim, observer)?;
+                }
+                None => {
+                    sim.run(observer);
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrate::ticks;
+    use crate::record::MemoryRecorder;
+
+    fn scenario() -> Scenario {
+        crate::scenario::load("bakry2022", &[Override::parse("end.max_time_s=60").unwrap()]).unwrap()
+    }
+
+    #[test]
+    fn a_journal_round_trips_through_toml() {
+        let mut sim = Sim::new(scenario());
+        sim.advance_to(ticks(3.0), &mut ());
+        sim.apply(Command::SetControl(ControlMode::Manual), &mut ()).unwrap();
+        sim.apply(Command::Fire { jet: JetId::RollMinus, duration_ns: 50_000_000 }, &mut ()).unwrap();
+        sim.apply(Command::SetJetFault { jet: JetId::TransversePlus, fault: JetFault::StuckOn }, &mut ())
+            .unwrap();
+        let set =
+            Command::Set { key: KeyPath::parse("control.a_alpha").unwrap(), value: toml::Value::Float(8.0) };
+        sim.apply(set, &mut ()).unwrap();
+        sim.apply(Command::Mark { note: "look \"here\"".into() }, &mut ()).unwrap();
+        let mut journal = Journal::new(sim.scenario(), "2026-12-12T00:00:00Z".into());
+        journal.record(sim.journal());
+        journal.interrupted_at_ns = Some(ticks(7.5));
+        let text = journal.to_toml().unwrap();
+        let back = Journal::from_toml(&text).unwrap();
+        assert_eq!(back, journal);
+        let commands = back.parsed_commands().unwrap();
+        assert_eq!(commands.len(), 5);
+        assert!(commands.iter().zip(sim.journal()).all(|((t, c), e)| *t == e.t_ns && *c == e.command));
+    }
+
+    #[test]
+    fn replaying_a_journal_reproduces_the_flight_bit_for_bit() {
+        // The original flight, driven in uneven chunks as a console would.
+        let mut original = Sim::new(scenario());
+        let mut journal = Journal::new(original.scenario(), String::new());
+        let mut original_memory = MemoryRecorder::default();
+        original.advance_to(ticks(2.0) + 777, &mut original_memory);
+        original.apply(Command::SetControl(ControlMode::Manual), &mut original_memory).unwrap();
+        original.advance_to(ticks(4.1), &mut original_memory);
+        original
+            .apply(Command::Fire { jet: JetId::RollPlus, duration_ns: 80_000_000 }, &mut original_memory)
+            .unwrap();
+        original.advance_to(ticks(9.3), &mut original_memory);
+        original.apply(Command::SetControl(ControlMode::Bellman), &mut original_memory).unwrap();
+        let set =
+            Command::Set { key: KeyPath::parse("integrator.method").unwrap(), value: "variable".into() };
+        original.apply(set, &mut original_memory).unwrap();
+        original.advance_to(ticks(20.0) + 12_345, &mut original_memory);
+        original.interrupt(&mut original_memory);
+        journal.record(original.journal());
+        journal.interrupted_at_ns = Some(original.t_ns());
+
+        let journal = Journal::from_toml(&journal.to_toml().unwrap()).unwrap();
+        let replay_scenario =
+            crate::scenario::from_source(journal.source(), &journal.parsed_overrides().unwrap()).unwrap();
+        let mut replay = Sim::new(replay_scenario);
+        let mut replay_memory = MemoryRecorder::default();
+        Replayer::new(&journal).unwrap().run(&mut replay, &mut replay_memory).unwrap();
+
+        assert_eq!(replay.summary(), original.summary());
+        assert!(Expected::of(&original.summary()).differences(&replay.summary()).is_empty());
+        assert_eq!(replay_memory.samples, original_memory.samples);
+        assert_eq!(replay_memory.edges, original_memory.edges);
+        assert_eq!(replay.t_ns(), original.t_ns());
+    }
+
+    #[test]
+    fn a_command_off_the_step_grid_is_refused() {
+        let mut journal = Journal::new(&scenario(), String::new());
+        journal.commands.push(JournalLine { t_ns: 1_500, action: Action::Mark { note: "odd".into() } });
+        let mut sim = Sim::new(scenario());
+        let error = Replayer::new(&journal).unwrap().run(&mut sim, &mut ()).unwrap_err();
+        assert!(error.to_string().contains("without a step boundary"), "{error}");
+    }
+
+    #[test]
+    fn bad_journals_are_refused_with_a_reason() {
+        assert!(matches!(Journal::from_toml("x = 1"), Err(JournalError::Format(_))));
+        let mut journal = Journal::new(&scenario(), String::new());
+        journal.version = 99;
+        let text = journal.to_toml().unwrap();
+        assert!(matches!(Journal::from_toml(&text), Err(JournalError::Version(99))));
+        journal.version = JOURNAL_VERSION;
+        journal
+            .commands
+            .push(JournalLine { t_ns: 0, action: Action::Fire { jet: "roll".into(), duration_ns: 1 } });
+        assert!(journal.parsed_commands().unwrap_err().to_string().contains("unknown jet"));
+    }
+}

@@ -1,0 +1,238 @@
+//! The console in a real terminal: tmux runs it, send-keys drives it, capture-pane reads
+//! it. It pauses, steps, switches the integrator, fails a jet, survives a resize and quits;
+//! the terminal is left in its normal mode; the journal replays to the same flight. Without
+//! tmux the tests are skipped with a message, except under CI, where that is a failure.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+fn tmux_available() -> bool {
+    let found = Command::new("tmux").arg("-V").output().is_ok_and(|o| o.status.success());
+    if !found {
+        assert!(std::env::var_os("CI").is_none(), "CI needs tmux for the console tests");
+        eprintln!("skipped: tmux is not installed");
+    }
+    found
+}
+
+/// A tmux session running one command, killed when dropped.
+struct Pane {
+    name: String,
+}
+
+impl Pane {
+    fn start(name: &str, dir: &Path, width: u16, height: u16, command: &str) -> Self {
+        let _ = Command::new("tmux").args(["kill-session", "-t", name]).output();
+        let status = Command::new("tmux")
+            .args(["new-session", "-d", "-s", name, "-x", &width.to_string(), "-y", &height.to_string()])
+            .arg("-c")
+            .arg(dir)
+            .arg(command)
+            .env_remove("NO_COLOR")
+            .status()
+            .unwrap();
+        assert!(status.success());
+        Self { name: name.to_string() }
+    }
+
+    fn keys(&self, keys: &[&str]) {
+        for key in keys {
+            let status = Command::new("tmux").args(["send-keys", "-t", &self.name, key]).status().unwrap();
+            assert!(status.success());
+        }
+    }
+
+    fn capture(&self) -> String {
+        let out = Command::new("tmux").args(["capture-pane", "-p", "-t", &self.name]).output().unwrap();
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    }
+
+    /// The screen with its scrollback (what scrolled off after the console closed).
+    fn capture_history(&self) -> String {
+        let out = Command::new("tmux")
+            .args(["capture-pane", "-p", "-S", "-200", "-t", &self.name])
+            .output()
+            .unwrap();
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    }
+
+    /// Waits until the screen satisfies `ready`, or fails with what it shows.
+    fn wait_for(&self, what: &str, ready: impl Fn(&str) -> bool) -> String {
+        let start = Instant::now();
+        loop {
+            let screen = self.capture();
+            if ready(&screen) {
+                return screen;
+            }
+            assert!(
+                start.elapsed() < Duration::from_secs(20),
+                "waited for {what}; the screen shows:\n{screen}"
+            );
+            std::thread::sleep(Duration::from_millis(100));
+        }
+    }
+
+    fn resize(&self, width: u16, height: u16) {
+        let status = Command::new("tmux")
+            .args(["resize-window", "-t", &self.name, "-x", &width.to_string(), "-y", &height.to_string()])
+            .status()
+            .unwrap();
+        assert!(status.success());
+    }
+}
+
+impl Drop for Pane {
+    fn drop(&mut self) {
+        let _ = Command::new("tmux").args(["kill-session", "-t", &self.name]).output();
+    }
+}
+
+fn binary() -> PathBuf {
+    assert_cmd::cargo::cargo_bin("descent")
+}
+
+/// The command the pane runs: the console, then the terminal's mode and the exit code
+/// into files, then a pause so the pane stays readable.
+fn console_command(dir: &Path, args: &str) -> String {
+    format!(
+        "{} run {args} --record {}/run.rrd; echo $? > {}/exit.txt; stty -a > {}/stty.txt; sleep 60",
+        binary().display(),
+        dir.display(),
+        dir.display(),
+        dir.display()
+    )
+}
+
+/// The pid of the `descent` process whose command line names `marker` (not the shell
+/// that started it, whose command line names it too).
+fn console_pid(marker: &str) -> Option<u32> {
+    let out = Command::new("pgrep").args(["-f", marker]).output().ok()?;
+    String::from_utf8_lossy(&out.stdout).lines().filter_map(|l| l.trim().parse::<u32>().ok()).find(|pid| {
+        std::fs::read_to_string(format!("/proc/{pid}/comm")).is_ok_and(|comm| comm.trim() == "descent")
+    })
+}
+
+fn wait_for_file(path: &Path) -> String {
+    let start = Instant::now();
+    while !path.exists() {
+        assert!(start.elapsed() < Duration::from_secs(20), "{} never appeared", path.display());
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    std::thread::sleep(Duration::from_millis(200));
+    std::fs::read_to_string(path).unwrap()
+}
+
+/// The simulated time the header shows.
+fn header_time(screen: &str) -> f64 {
+    let line = screen.lines().next().unwrap_or_default();
+    let after = line.split(" t ").nth(1).unwrap_or_default();
+    after.split_whitespace().next().and_then(|t| t.parse().ok()).unwrap_or(f64::NAN)
+}
+
+fn assert_terminal_restored(dir: &Path) {
+    let stty = wait_for_file(&dir.join("stty.txt"));
+    for flag in ["icanon", "echo", "isig"] {
+        assert!(stty.split_whitespace().any(|w| w == flag), "terminal left with -{flag}:\n{stty}");
+    }
+}
+
+#[test]
+fn the_console_pauses_steps_switches_fails_a_jet_resizes_quits_and_replays() {
+    if !tmux_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let pane = Pane::start(
+        &format!("descent-console-{}", std::process::id()),
+        dir.path(),
+        120,
+        40,
+        &console_command(dir.path(), "bakry2022"),
+    );
+    pane.wait_for("the console running", |s| s.contains("RUNNING") && s.contains("event log"));
+
+    pane.keys(&["Space"]);
+    let paused = pane.wait_for("PAUSED", |s| s.contains("PAUSED"));
+    let t0 = header_time(&paused);
+    std::thread::sleep(Duration::from_millis(300));
+    assert_eq!(header_time(&pane.capture()), t0, "paused means the clock stands still");
+
+    pane.keys(&["."]);
+    let stepped = pane.wait_for("one control period later", |s| header_time(s) > t0);
+    assert!((header_time(&stepped) - t0 - 0.25).abs() < 1e-3, "{} -> {}", t0, header_time(&stepped));
+
+    pane.keys(&["f"]);
+    pane.wait_for("variable Euler", |s| s.contains("variable Euler"));
+
+    pane.keys(&["j", "x"]);
+    pane.wait_for("roll- failed off", |s| s.contains("FAIL") && s.contains("jet roll- failed off"));
+
+    pane.keys(&["?"]);
+    pane.wait_for("the help overlay", |s| s.contains("take over from a journal"));
+    pane.keys(&["Escape"]);
+    pane.wait_for("the help closed", |s| !s.contains("take over from a journal"));
+
+    pane.resize(80, 24);
+    pane.wait_for("a redraw at 80x24", |s| {
+        s.contains("Spc pause") && s.lines().all(|l| l.chars().count() <= 80)
+    });
+
+    pane.keys(&["q"]);
+    let exit = wait_for_file(&dir.path().join("exit.txt"));
+    assert_eq!(exit.trim(), "130", "quitting mid-flight is an interrupted run");
+    assert_terminal_restored(dir.path());
+    let after = pane.capture_history();
+    assert!(
+        after.contains("interrupted at t ="),
+        "the summary is printed after the console closes:\n{after}"
+    );
+
+    let journal = dir.path().join("run.journal.toml");
+    assert!(journal.exists());
+    let replay = Command::new(binary()).arg("replay").arg(&journal).arg("--no-record").output().unwrap();
+    let stderr = String::from_utf8_lossy(&replay.stderr);
+    assert_eq!(replay.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("matches the journal's flight bit for bit"), "{stderr}");
+    let text = std::fs::read_to_string(&journal).unwrap();
+    assert!(text.contains("action = \"jet_fault\"") && text.contains("value = \"variable\""), "{text}");
+}
+
+#[test]
+fn sigterm_closes_the_console_cleanly() {
+    if !tmux_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let pane = Pane::start(
+        &format!("descent-sigterm-{}", std::process::id()),
+        dir.path(),
+        100,
+        30,
+        &console_command(dir.path(), "bakry2022-jet-failure"),
+    );
+    pane.wait_for("the console running", |s| s.contains("RUNNING"));
+    let record = format!("{}/run.rrd", dir.path().display());
+    let console = console_pid(&record).expect("the console process");
+    let status = Command::new("kill").args(["-TERM", &console.to_string()]).status().unwrap();
+    assert!(status.success());
+    let exit = wait_for_file(&dir.path().join("exit.txt"));
+    assert_eq!(exit.trim(), "130");
+    assert_terminal_restored(dir.path());
+    assert!(dir.path().join("run.journal.toml").exists());
+    assert!(std::fs::metadata(dir.path().join("run.rrd")).unwrap().len() > 1000);
+}
+
+#[test]
+fn without_a_terminal_run_says_so_and_flies_headless() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = Command::new(binary())
+        .args(["run", "bakry2022", "--no-record", "--json"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not a terminal"));
+    let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(summary["end_reason"], "parachute");
+}
