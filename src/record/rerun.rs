@@ -390,6 +390,7 @@ fn default_blueprint() -> Blueprint {
             Tabs::new([
                 TextDocumentView::new("Summary").with_origin("/summary").into(),
                 TextDocumentView::new("Scenario").with_origin("/scenario").into(),
+                TextDocumentView::new("Journal").with_origin("/journal").into(),
             ])
             .into(),
         ])

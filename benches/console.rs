@@ -1,0 +1,49 @@
+//! Frame render time of the console at 160×48 (ratatui drawing into a buffer, the part
+//! that runs every frame on the UI thread; the terminal's own output is not included).
+//!
+//! cargo bench --bench console
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use descent::scenario::load;
+use descent::sim::Sim;
+use descent::tui::app::{App, Window};
+use descent::tui::flight::Flight;
+use descent::tui::view::{self, Pace, Screen, Theme};
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+
+fn frame_benchmarks(c: &mut Criterion) {
+    let mut group = c.benchmark_group("console_frame_160x48");
+    for (name, until_s, window) in
+        [("t60_last60s", 60.0, Window::Last(60)), ("deployed_whole_flight", f64::INFINITY, Window::Whole)]
+    {
+        let mut sim = Sim::new(load("bakry2022", &[]).unwrap());
+        let mut flight = Flight::default();
+        if until_s.is_finite() {
+            sim.advance_to(descent::integrate::ticks(until_s), &mut flight);
+        } else {
+            sim.run(&mut flight);
+        }
+        let app = App { window, ..App::default() };
+        let mut terminal = Terminal::new(TestBackend::new(160, 48)).unwrap();
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                let screen = Screen {
+                    app: &app,
+                    sim: &sim,
+                    flight: &flight,
+                    recording: "recordings/bench.rrd",
+                    pace: Pace { warp: "x1".into(), behind: false, margin: Some(400.0) },
+                    theme: Theme { color: true },
+                };
+                terminal.draw(|frame| view::draw(frame, black_box(&screen))).unwrap();
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, frame_benchmarks);
+criterion_main!(benches);
