@@ -44,6 +44,12 @@ pub enum Command {
     /// Re-run a console flight's journal headless, to a bit-identical result
     #[command(after_help = EXIT_CODES)]
     Replay(ReplayArgs),
+    /// Monte Carlo campaign over the scenario's [dispersions]
+    #[command(after_help = MC_HELP)]
+    Mc(McArgs),
+    /// Fly a grid over one or two scenario keys
+    #[command(after_help = EXIT_CODES)]
+    Sweep(SweepArgs),
     /// List the built-in scenarios
     Scenarios,
 }
@@ -95,6 +101,66 @@ pub struct SimArgs {
     pub scenario: ScenarioArgs,
     #[command(flatten)]
     pub output: OutputArgs,
+    /// Fly run K of a campaign (`descent mc`) alone, with its dispersed values
+    #[arg(long, value_name = "K")]
+    pub run_index: Option<u64>,
+    /// The campaign's master seed, with --run-index
+    #[arg(long, value_name = "S", default_value_t = 0, requires = "run_index")]
+    pub seed: u64,
+}
+
+pub const MC_HELP: &str = "\
+Each run's seed is derived from the master seed and the run index only, so results do not depend
+on --jobs; --shard I/N runs the I-th contiguous block of the indices, and the shards' CSVs
+(without their repeated headers) concatenate into the whole campaign's. Reproduce one run with
+`descent sim SCENARIO --seed S --run-index K`.
+
+Exit codes: 0 campaign completed (1 with --min-pass-rate when the pass rate is below it);
+2 bad usage or scenario; 3 I/O failure; 130 interrupted (finished runs are kept).";
+
+#[derive(Debug, Args)]
+pub struct McArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Number of runs in the campaign
+    #[arg(long, value_name = "N")]
+    pub runs: u64,
+    /// Master seed
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub seed: u64,
+    /// Worker threads (default: all cores)
+    #[arg(long, value_name = "J")]
+    pub jobs: Option<usize>,
+    /// Write one row per run (sorted by run index) with every dispersed value and outcome
+    #[arg(long, value_name = "PATH")]
+    pub csv: Option<PathBuf>,
+    /// Run only the I-th of N contiguous blocks of the run indices (1-based)
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<crate::run::campaign::Shard>,
+    /// Record the K worst runs as .rrd files in recordings/
+    #[arg(long, value_name = "K", default_value_t = 0)]
+    pub record_worst: usize,
+    /// Exit 1 when the pass rate (in %) is below this
+    #[arg(long, value_name = "PERCENT")]
+    pub min_pass_rate: Option<f64>,
+    /// Print nothing but errors
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// KEY=START:STOP:COUNT, KEY=log:START:STOP:COUNT or KEY=a,b,c (once or twice)
+    #[arg(long = "set-range", value_name = "KEY=SPEC", required = true)]
+    pub set_range: Vec<crate::run::sweep::Range>,
+    /// Write the outcome table as CSV
+    #[arg(long, value_name = "PATH")]
+    pub csv: Option<PathBuf>,
+    /// Worker threads (default: all cores)
+    #[arg(long, value_name = "J")]
+    pub jobs: Option<usize>,
 }
 
 #[derive(Debug, Args, Default)]

@@ -9,7 +9,7 @@ fn main() -> ExitCode {
     match descent::run::dispatch(cli) {
         Ok(outcome) => ExitCode::from(outcome.exit_code()),
         Err(failure) => {
-            eprintln!("descent: {:#}", failure.error);
+            descent::run::say(&format!("{:#}", failure.error));
             ExitCode::from(failure.exit_code)
         }
     }

@@ -6,7 +6,7 @@ use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::output::RecordByDefault;
-use super::{Failure, Outcome, interrupt, report};
+use super::{Failure, Outcome, interrupt, report, say};
 use crate::cli::OutputArgs;
 use crate::integrate::ticks;
 use crate::scenario::Scenario;
@@ -74,10 +74,10 @@ fn fly(scenario: Scenario, output: &OutputArgs, mut replayer: Option<Replayer>) 
     }
     if !output.quiet {
         if let Some(path) = &outputs.recording_path {
-            eprintln!("descent: recording {} (open it with: rerun {})", path.display(), path.display());
+            say(&format!("recording {} (open it with: rerun {})", path.display(), path.display()));
         }
         for note in &outputs.notes {
-            eprintln!("descent: {note}");
+            say(note);
         }
     }
     if let Some(e) = journal_error {
@@ -93,12 +93,12 @@ fn fly(scenario: Scenario, output: &OutputArgs, mut replayer: Option<Replayer>) 
             )));
         }
         if !output.quiet {
-            eprintln!("descent: the replay matches the journal's flight bit for bit");
+            say("the replay matches the journal's flight bit for bit");
         }
     }
     let outcome = Outcome::of_run(sim.status(), &summary)?;
     if outcome == Outcome::Interrupted && !output.quiet {
-        eprintln!("descent: interrupted at t = {:.3} s; outputs written up to there", summary.end_time_s);
+        say(&format!("interrupted at t = {:.3} s; outputs written up to there", summary.end_time_s));
     }
     Ok(outcome)
 }

@@ -1,12 +1,14 @@
 //! The drivers: thin loops around the core for each subcommand, and the mapping of
 //! their outcomes to exit codes.
 
+pub mod campaign;
 pub mod check;
 pub mod compare;
 pub mod headless;
 pub mod interrupt;
 pub mod output;
 pub mod report;
+pub mod sweep;
 
 use crate::cli::{Cli, Command};
 use crate::scenario::{Override, Scenario};
@@ -68,7 +70,10 @@ pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
         None => crate::tui::run(&crate::cli::RunArgs::default()),
         Some(Command::Run(args)) => crate::tui::run(&args),
         Some(Command::Sim(args)) => {
-            let scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
+            let mut scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
+            if let Some(index) = args.run_index {
+                scenario = campaign_run(&scenario, args.seed, index, args.output.quiet)?;
+            }
             headless::run(scenario, &args.output)
         }
         Some(Command::Check(args)) => {
@@ -81,11 +86,36 @@ pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
             compare::run(&scenario, args.json)
         }
         Some(Command::Replay(args)) => headless::replay(&args.journal, &args.output),
+        Some(Command::Mc(args)) => {
+            let scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
+            let campaign = campaign::Campaign {
+                runs: args.runs,
+                seed: args.seed,
+                jobs: args.jobs,
+                shard: args.shard,
+                csv: args.csv.clone(),
+                record_worst: args.record_worst,
+                min_pass_rate: args.min_pass_rate,
+                quiet: args.quiet,
+            };
+            campaign::run(scenario, &campaign)
+        }
+        Some(Command::Sweep(args)) => {
+            let scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
+            sweep::run(scenario, &args.set_range, args.csv.as_deref(), args.jobs)
+        }
         Some(Command::Scenarios) => {
             print(&report::scenario_list())?;
             Ok(Outcome::Done)
         }
     }
+}
+
+/// Tells the user something on stderr, prefixed `descent: `. A stderr that cannot be
+/// written (a closed terminal) is not worth a panic, so errors are ignored.
+pub fn say(text: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr().lock(), "descent: {text}");
 }
 
 /// Writes `text` to stdout. A reader that went away (`descent sim … | head`) is not an
@@ -114,6 +144,26 @@ pub fn load_journal(path: &std::path::Path) -> Result<(Scenario, crate::sim::jou
     let replayer =
         Replayer::new(&journal).map_err(|e| Failure::setup(anyhow::anyhow!("{}: {e}", path.display())))?;
     Ok((scenario, replayer))
+}
+
+/// Run `index` of a campaign with master seed `seed`, as `descent mc` flies it.
+fn campaign_run(base: &Scenario, seed: u64, index: u64, quiet: bool) -> Result<Scenario, Failure> {
+    let dispersions = crate::scenario::dispersion::Dispersions::parse(base).map_err(Failure::setup)?;
+    let (draw, scenario) = campaign::run_scenario(base, &dispersions, seed, index)
+        .map_err(|e| Failure::setup(anyhow::anyhow!(e)))?;
+    if !quiet {
+        let values: Vec<String> = draw.values.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+        let failures: Vec<String> = draw
+            .failures
+            .iter()
+            .map(|(jet, fault, at)| format!("{jet} {} at {at} s", fault.name()))
+            .collect();
+        say(&format!("run {index} of seed {seed} (run seed {:#018x}): {}", draw.seed, values.join(", ")));
+        if !failures.is_empty() {
+            say(&format!("jet failures: {}", failures.join(", ")));
+        }
+    }
+    Ok(scenario)
 }
 
 /// Loads a scenario argument with its `--set` overrides (errors exit 2).

@@ -2,6 +2,7 @@
 //! range-checked, `--set` overrides, and the built-in scenarios embedded in the binary.
 
 pub mod builtin;
+pub mod dispersion;
 pub mod doc;
 mod error;
 mod load;
@@ -194,6 +195,17 @@ pub struct Scenario {
     table: Option<Arc<AtmosphereTable>>,
 }
 
+/// The value of `path` in the scenario, defaults included (a key left out of the file
+/// reads as its default).
+pub fn raw_value(scenario: &Scenario, path: &KeyPath) -> Option<toml::Value> {
+    if let Some(value) = doc::get(&scenario.doc, path) {
+        return Some(value.clone());
+    }
+    let raw: raw::RawScenario = toml::Value::Table(scenario.doc.clone()).try_into().ok()?;
+    let full = toml::Value::try_from(&raw).ok()?;
+    doc::get(full.as_table()?, path).cloned()
+}
+
 /// Sections whose keys cannot change once a run has started.
 const FROZEN_SECTIONS: [&str; 5] = ["scenario", "atmosphere", "entry", "events", "dispersions"];
 
@@ -223,6 +235,19 @@ impl Scenario {
         }
         let mut overrides = self.overrides.clone();
         overrides.push(Override { path: key.clone(), text: format!("{key}={value}"), value });
+        validate::build(
+            self.source.clone(),
+            overrides,
+            validate::TableSource::Loaded(self.table.clone()),
+            false,
+        )
+    }
+
+    /// The same scenario with more values set (a campaign's dispersed values). Unlike
+    /// [`Scenario::with_set`] any section may change; the atmosphere table is not re-read.
+    pub fn with_overrides(&self, extra: &[Override]) -> Result<Self, ScenarioError> {
+        let mut overrides = self.overrides.clone();
+        overrides.extend_from_slice(extra);
         validate::build(
             self.source.clone(),
             overrides,

@@ -8,6 +8,7 @@ pub mod app;
 pub mod flight;
 pub mod input;
 pub mod pacer;
+mod terminal;
 pub mod view;
 
 #[cfg(test)]
@@ -18,7 +19,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use ratatui::DefaultTerminal;
-use ratatui::crossterm::event::{self, Event};
+use ratatui::crossterm::event::Event;
 
 use crate::cli::{OutputArgs, RunArgs};
 use crate::record::Recorder;
@@ -51,9 +52,7 @@ pub fn run(args: &RunArgs) -> Result<Outcome, Failure> {
         }
     };
     if !std::io::stdout().is_terminal() {
-        eprintln!(
-            "descent run: stdout is not a terminal, so the console cannot open; running headless instead"
-        );
+        crate::run::say("stdout is not a terminal, so the console cannot open; running headless instead");
         return match &args.replay {
             Some(journal) => crate::run::headless::replay(journal, &args.output),
             None => crate::run::headless::run(scenario, &args.output),
@@ -64,14 +63,21 @@ pub fn run(args: &RunArgs) -> Result<Outcome, Failure> {
     let mut terminal =
         ratatui::try_init().map_err(|e| Failure::setup(anyhow::anyhow!("cannot open the console: {e}")))?;
     let result = console.run(&mut terminal);
-    ratatui::restore();
-    let summary = console.finish();
-    if let Err(e) = result {
-        return Err(Failure::running(anyhow::anyhow!("console: {e}")));
+    if console.terminal_gone {
+        // Nothing to restore, and writing to it fails: do not let the terminal's drop try.
+        std::mem::forget(terminal);
+    } else {
+        let _ = ratatui::try_restore();
     }
-    print!("{}", report::summary_text(&summary));
+    let summary = console.finish();
+    // A terminal that failed mid-flight (it went away) ends the flight like a quit: the
+    // recording and journal are kept; there may be nobody left to tell.
+    if let Err(e) = result {
+        crate::run::say(&format!("the terminal failed ({e}); the flight was stopped and kept"));
+    }
+    let _ = crate::run::print(&report::summary_text(&summary));
     for note in console.notes() {
-        eprintln!("descent: {note}");
+        crate::run::say(note);
     }
     Outcome::of_run(console.session.sim.status(), &summary)
 }
@@ -242,6 +248,9 @@ impl Session {
 
 struct Console {
     session: Session,
+    input: terminal::Input,
+    /// The terminal hung up or failed: the flight ends without writing to it again.
+    terminal_gone: bool,
     app: App,
     output: OutputArgs,
     pacer: Pacer,
@@ -261,6 +270,8 @@ impl Console {
         Ok(Self {
             pacer: Pacer::new(0.0, session.sim.t_ns()),
             session,
+            input: terminal::Input::spawn(),
+            terminal_gone: false,
             app,
             output,
             clock,
@@ -279,11 +290,18 @@ impl Console {
         while !self.app.quitting {
             let frame_start = self.now_s();
             self.advance(frame_start);
-            if interrupt::requested() {
-                self.app.quitting = true;
+            // SIGTERM/SIGHUP, or a terminal that went away: close down cleanly.
+            if terminal::hung_up() || self.input.disconnected() {
+                self.terminal_gone = true;
                 break;
             }
-            terminal.draw(|frame| view::draw(frame, &self.screen()))?;
+            if interrupt::requested() {
+                break;
+            }
+            if let Err(e) = terminal.draw(|frame| view::draw(frame, &self.screen())) {
+                self.terminal_gone = true;
+                return Err(e);
+            }
             self.handle_input(frame_start + FRAME_S)?;
         }
         Ok(())
@@ -320,10 +338,8 @@ impl Console {
     fn handle_input(&mut self, deadline_s: f64) -> std::io::Result<()> {
         loop {
             let remaining = (deadline_s - self.now_s()).max(0.0);
-            if !event::poll(Duration::from_secs_f64(remaining))? {
-                return Ok(());
-            }
-            match event::read()? {
+            let Some(event) = self.input.next(Duration::from_secs_f64(remaining)) else { return Ok(()) };
+            match event {
                 Event::Key(key) => {
                     if let Some(action) = input::action_for(key, &self.app) {
                         self.act(action);
