@@ -47,10 +47,12 @@ impl std::str::FromStr for Range {
             (0..count)
                 .map(|i| {
                     let f = if count == 1 { 0.0 } else { i as f64 / (count - 1) as f64 };
-                    let v = if log {
-                        (start.ln() + f * (stop.ln() - start.ln())).exp()
-                    } else {
-                        start + f * (stop - start)
+                    let v = match (i, log) {
+                        // The ends exactly as given (exp(ln x) need not be x).
+                        (0, _) => start,
+                        (i, _) if i + 1 == count => stop,
+                        (_, true) => start * (stop / start).powf(f),
+                        (_, false) => start + f * (stop - start),
                     };
                     toml::Value::Float(v)
                 })

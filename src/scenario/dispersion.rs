@@ -308,10 +308,9 @@ fn collect_jets(
             {
                 return Err("fail_off and stuck_on are probabilities in [0, 1] with a sum <= 1".into());
             }
-            if !(0.0 <= risk.from_s && risk.from_s <= risk.to_s && risk.to_s <= max_time_s) {
-                return Err(format!(
-                    "the window [from_s, to_s] must lie within [0, end.max_time_s = {max_time_s}]"
-                ));
+            // A window past the time limit is allowed: a failure after the flight ends does nothing.
+            if !(0.0 <= risk.from_s && risk.from_s <= risk.to_s && risk.to_s.is_finite()) {
+                return Err("the window needs 0 <= from_s <= to_s".to_string());
             }
             Ok((jet, risk))
         })();

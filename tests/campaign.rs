@@ -1,0 +1,211 @@
+//! Campaigns end to end: results independent of `--jobs` and of sharding, a single run
+//! reproduced by its seed and index, dispersed values reaching the run, bad dispersion
+//! specs refused, and Ctrl-C keeping the finished runs.
+
+use std::path::Path;
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+
+const DISPERSED: &str = include_str!("../scenarios/bakry2022-dispersed.toml");
+const GRAM: &str = include_str!("../scenarios/atmospheres/mars_gram_2010_nominal.csv");
+
+/// Short flights keep the debug-build tests quick; the dispersions are the shipped ones.
+const SHORT: [&str; 2] = ["--set", "end.max_time_s=25"];
+
+fn descent(dir: &Path) -> Command {
+    let mut cmd = Command::cargo_bin("descent").unwrap();
+    cmd.current_dir(dir).env_remove("RERUN");
+    cmd
+}
+
+fn mc(dir: &Path, extra: &[&str]) -> (String, String) {
+    let csv = dir.join(format!("mc-{}.csv", extra.join("_").replace(['/', '-', '='], "")));
+    let mut args = vec!["mc", "bakry2022-dispersed", "--runs", "12", "--seed", "7", "--quiet", "--csv"];
+    let csv_text = csv.display().to_string();
+    args.push(&csv_text);
+    args.extend(SHORT);
+    args.extend(extra);
+    descent(dir).args(&args).assert().success();
+    (std::fs::read_to_string(&csv).unwrap(), csv_text)
+}
+
+#[test]
+fn results_do_not_depend_on_jobs_or_shards() {
+    let dir = tempfile::tempdir().unwrap();
+    let (one, _) = mc(dir.path(), &["--jobs", "1"]);
+    let (two, _) = mc(dir.path(), &["--jobs", "2"]);
+    assert_eq!(one, two, "--jobs 1 and --jobs 2 give the same CSV");
+    assert_eq!(one.lines().count(), 13, "a header and 12 rows");
+    let indices: Vec<u64> =
+        one.lines().skip(1).map(|l| l.split(',').next().unwrap().parse().unwrap()).collect();
+    assert_eq!(indices, (0..12).collect::<Vec<_>>(), "rows sorted by run index");
+
+    let mut joined = String::new();
+    for shard in ["1/3", "2/3", "3/3"] {
+        let (part, _) = mc(dir.path(), &["--shard", shard]);
+        let mut lines = part.lines();
+        let header = lines.next().unwrap();
+        if joined.is_empty() {
+            joined.push_str(header);
+            joined.push('\n');
+        }
+        for line in lines {
+            joined.push_str(line);
+            joined.push('\n');
+        }
+    }
+    assert_eq!(joined, one, "concatenated shards = one campaign");
+}
+
+#[test]
+fn a_run_is_reproduced_alone_from_its_seed_and_index() {
+    let dir = tempfile::tempdir().unwrap();
+    let (csv, _) = mc(dir.path(), &[]);
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let row: Vec<&str> = csv.lines().nth(1 + 5).unwrap().split(',').collect();
+    let column = |name: &str| row[header.iter().position(|h| *h == name).unwrap()];
+    let mut args =
+        vec!["sim", "bakry2022-dispersed", "--seed", "7", "--run-index", "5", "--json", "--no-record"];
+    args.extend(SHORT);
+    let out = descent(dir.path()).args(&args).output().unwrap();
+    let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in ["alpha_end_rad", "omega_x_end_rad_s", "end_time_s", "propellant_kg"] {
+        let from_csv: f64 = column(key).parse().unwrap();
+        assert_eq!(from_csv.to_bits(), summary[key].as_f64().unwrap().to_bits(), "{key}");
+    }
+    assert_eq!(column("end_reason"), summary["end_reason"].as_str().unwrap());
+    // The drawn values are the CSV's (printed by `sim --run-index`).
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    for key in ["asymmetry.dy", "entry.alpha_rad", "thrusters.roll.thrust_n"] {
+        let value: f64 = column(key).parse().unwrap();
+        assert!(stderr.contains(&format!("{key} = {value}")), "{key} = {value} in:\n{stderr}");
+    }
+}
+
+#[test]
+fn the_summary_reports_a_pass_rate_with_its_interval_and_the_worst_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = descent(dir.path())
+        .args(["mc", "bakry2022-dispersed", "--runs", "6", "--seed", "3"])
+        .args(SHORT)
+        .assert()
+        .success();
+    let text = String::from_utf8_lossy(&out.get_output().stdout).into_owned();
+    assert!(text.contains("pass rate"), "{text}");
+    assert!(text.contains("95 % Wilson interval"), "{text}");
+    assert!(text.contains("worst runs"), "{text}");
+    assert!(text.contains("descent sim bakry2022-dispersed --seed 3 --run-index"), "{text}");
+    // Time-limited flights never reach the parachute: nobody passes.
+    assert!(text.contains("pass rate 0.0 % (0 of 6)"), "{text}");
+    descent(dir.path())
+        .args(["mc", "bakry2022-dispersed", "--runs", "2", "--seed", "3", "--quiet", "--min-pass-rate", "50"])
+        .args(SHORT)
+        .assert()
+        .code(1);
+}
+
+fn bad_dispersion(spec: &str, expected: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("atmospheres")).unwrap();
+    std::fs::write(dir.path().join("atmospheres/mars_gram_2010_nominal.csv"), GRAM).unwrap();
+    let text = DISPERSED.replace("asymmetry.dy = { normal = { sigma = 0.01, min = 0.0, max = 0.1 } }", spec);
+    std::fs::write(dir.path().join("bad.toml"), text).unwrap();
+    let out = descent(dir.path()).args(["mc", "bad.toml", "--runs", "2"]).assert().code(2);
+    let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
+    for needle in expected {
+        assert!(stderr.contains(needle), "`{needle}` missing in:\n{stderr}");
+    }
+}
+
+#[test]
+fn bad_dispersion_specs_are_refused_with_the_key() {
+    bad_dispersion(
+        "asymmetry.dq = { normal = { sigma = 0.01 } }",
+        &["dispersions.asymmetry.dq", "not a key of the scenario"],
+    );
+    bad_dispersion(
+        "asymmetry.dy = { normal = { sigma = -0.01 } }",
+        &["dispersions.asymmetry.dy", "sigma = -0.01"],
+    );
+    bad_dispersion("asymmetry.dy = { uniform = { min = 2, max = 1 } }", &["must be below max"]);
+    bad_dispersion(
+        "integrator.method = { uniform = { min = 0, max = 1 } }",
+        &["integrator.method", "not a number"],
+    );
+    bad_dispersion("asymmetry.dy = { gaussian = { sigma = 1 } }", &["dispersions.asymmetry.dy.gaussian"]);
+}
+
+#[test]
+fn shard_and_run_count_are_checked() {
+    let dir = tempfile::tempdir().unwrap();
+    descent(dir.path()).args(["mc", "bakry2022-dispersed", "--runs", "4", "--shard", "4/3"]).assert().code(2);
+    descent(dir.path())
+        .args(["mc", "bakry2022-dispersed", "--runs", "0"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--runs"));
+}
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_keeps_the_finished_runs_and_prints_the_summary_so_far() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("interrupted.csv");
+    let child = std::process::Command::new(assert_cmd::cargo::cargo_bin("descent"))
+        .args(["mc", "bakry2022-dispersed", "--runs", "400", "--seed", "1", "--jobs", "2", "--csv"])
+        .arg(&csv)
+        .args(["--set", "end.max_time_s=40"])
+        .current_dir(dir.path())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Let some runs finish first.
+    let start = std::time::Instant::now();
+    while start.elapsed() < std::time::Duration::from_secs(3) {
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    assert!(
+        std::process::Command::new("kill")
+            .args(["-INT", &child.id().to_string()])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("campaign bakry2022-dispersed"), "{stdout}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<u64> =
+        text.lines().skip(1).map(|l| l.split(',').next().unwrap().parse().unwrap()).collect();
+    assert!(!rows.is_empty() && rows.len() < 400, "{} rows", rows.len());
+    assert!(rows.windows(2).all(|w| w[0] < w[1]), "sorted by run index");
+    assert!(text.ends_with('\n'));
+    assert!(stdout.contains(&format!("{} of 400 runs", rows.len())), "{stdout}");
+}
+
+#[test]
+fn a_sweep_flies_its_grid() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("sweep.csv");
+    let out = descent(dir.path())
+        .args(["sweep", "bakry2022", "--set-range", "control.a_alpha=log:1:16:3", "--set-range"])
+        .args(["integrator.method=fixed,variable", "--csv"])
+        .arg(&csv)
+        .args(SHORT)
+        .assert()
+        .success();
+    let text = String::from_utf8_lossy(&out.get_output().stdout).into_owned();
+    assert!(text.contains("6 points"), "{text}");
+    let rows = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(rows.lines().count(), 7);
+    assert!(rows.lines().nth(1).unwrap().starts_with("1,fixed,"), "{rows}");
+    assert!(rows.lines().nth(6).unwrap().starts_with("16,variable,"), "{rows}");
+    descent(dir.path())
+        .args(["sweep", "bakry2022", "--set-range", "vehicle.mass_kg=-1:1:3"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("vehicle.mass_kg"));
+}
