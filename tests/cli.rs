@@ -465,3 +465,79 @@ fn sigint_stops_the_run_keeps_the_csv_and_exits_130() {
     assert_eq!(last_time, json["end_time_s"].as_f64().unwrap(), "the final state is the last row");
     assert!(String::from_utf8_lossy(&out.stderr).contains("interrupted"));
 }
+
+#[test]
+fn compare_names_its_reference_and_json_is_an_array_of_rows() {
+    let out = descent().args(["compare", "bakry2022", "--set", "end.max_time_s=3"]).assert().success();
+    let text = String::from_utf8_lossy(&out.get_output().stdout).into_owned();
+    assert!(text.contains("reference: classical RK4"), "{text}");
+    assert!(text.contains("reference self-check"), "{text}");
+    let out =
+        descent().args(["compare", "bakry2022", "--json", "--set", "end.max_time_s=3"]).assert().success();
+    let rows: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    let rows = rows.as_array().expect("an array");
+    assert_eq!(rows.len(), 12);
+    for row in rows {
+        for key in [
+            "method",
+            "reference",
+            "alpha_error_rad",
+            "omega_x_error_rad_s",
+            "rhs_evaluations",
+            "steps",
+            "rejected_steps",
+        ] {
+            assert!(row.get(key).is_some(), "{key} in {row}");
+        }
+    }
+    assert!(rows.iter().any(|r| r["method"] == "variable" && r["rtol"].is_f64()));
+    assert!(rows.iter().any(|r| r["method"] == "fixed" && r["step_s"].is_f64()));
+}
+
+#[test]
+fn connecting_to_a_viewer_that_is_not_there_fails_before_the_run() {
+    // A port nothing listens on: bind one, note it, let it go.
+    let port = std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port();
+    descent()
+        .args(["sim", "bakry2022", "--connect", &format!("127.0.0.1:{port}")])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("no Rerun viewer is listening"));
+}
+
+#[test]
+fn a_recording_goes_to_recordings_by_default_and_record_chooses_the_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = Command::cargo_bin("descent")
+        .unwrap()
+        .env_remove("RERUN")
+        .current_dir(dir.path())
+        .args(["sim", "bakry2022", "--quiet", "--set", "end.max_time_s=2"])
+        .assert()
+        .code(1);
+    assert!(out.get_output().stderr.is_empty());
+    let made: Vec<String> = std::fs::read_dir(dir.path().join("recordings"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(made.len(), 1, "{made:?}");
+    assert!(made[0].starts_with("bakry2022-") && made[0].ends_with("Z.rrd"), "{made:?}");
+    let chosen = dir.path().join("new/folder/x.rrd");
+    descent()
+        .args(["sim", "bakry2022", "--quiet", "--set", "end.max_time_s=2", "--record"])
+        .arg(&chosen)
+        .assert()
+        .code(1);
+    assert!(std::fs::metadata(&chosen).unwrap().len() > 1000);
+    descent()
+        .args(["sim", "bakry2022", "--record", "/proc/nope/x.rrd"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("/proc/nope"));
+    descent()
+        .env("RERUN", "off")
+        .args(["sim", "bakry2022", "--set", "end.max_time_s=2"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("RERUN=off is set: no recording written"));
+}

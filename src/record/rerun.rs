@@ -27,6 +27,8 @@ pub const TIMELINE: &str = "sim_time";
 pub const STEP_TIMELINE: &str = "step";
 /// Samples buffered before they are sent as columns.
 const BATCH_SAMPLES: usize = 2048;
+/// How long the end of a run waits for a live viewer to take the data.
+const VIEWER_FLUSH_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(10);
 
 /// Where a recording goes.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -50,8 +52,24 @@ pub enum RerunError {
     Address { url: String, message: String },
     #[error("the Rerun SDK is disabled by the environment (RERUN={0}): no recording is written")]
     Disabled(String),
+    #[error("no Rerun viewer is listening at {address} ({message}); start one first, e.g. `rerun`")]
+    NoViewer { address: String, message: String },
     #[error("recording: {0}")]
     Sdk(String),
+}
+
+/// Checks that something accepts connections at the viewer URL's host and port, so a
+/// missing viewer is an error before the run rather than a flush that never ends.
+fn check_viewer(url: &str) -> Result<(), RerunError> {
+    let authority = url.split("://").nth(1).unwrap_or(url).split('/').next().unwrap_or_default();
+    let no_viewer = |message: String| RerunError::NoViewer { address: authority.to_string(), message };
+    let address = std::net::ToSocketAddrs::to_socket_addrs(authority)
+        .map_err(|e| no_viewer(e.to_string()))?
+        .next()
+        .ok_or_else(|| no_viewer("the address does not resolve".into()))?;
+    std::net::TcpStream::connect_timeout(&address, std::time::Duration::from_secs(2))
+        .map(drop)
+        .map_err(|e| no_viewer(e.to_string()))
 }
 
 /// Turns `--connect [ADDR]` into the viewer's proxy URL.
@@ -129,6 +147,8 @@ pub struct RerunRecorder {
     jets: [JetBuffer; 4],
     plume_length_m: [f32; 4],
     error: Option<String>,
+    /// Streaming to a viewer (flushes must not wait for ever).
+    live: bool,
     /// Where the file goes, for messages.
     pub path: Option<PathBuf>,
 }
@@ -157,6 +177,7 @@ impl RerunRecorder {
             jets: Default::default(),
             plume_length_m: JetId::ALL.map(|jet| plume_length_m(scenario.thrusters.thrust_n(jet))),
             error: None,
+            live: target.connect_url.is_some(),
             path: target.path.clone(),
         };
         recorder.log_static(scenario).map_err(|e| RerunError::Sdk(e.to_string()))?;
@@ -312,6 +333,9 @@ fn open_stream(target: &RerunTarget) -> Result<RecordingStream, RerunError> {
         rerun::sink::FileSink::new(path)
             .map_err(|e| RerunError::File { path: path.to_path_buf(), message: e.to_string() })
     };
+    if let Some(url) = &target.connect_url {
+        check_viewer(url)?;
+    }
     let stream = match (&target.path, &target.connect_url) {
         (Some(path), Some(url)) => builder.set_sinks((grpc(url)?, file(path)?)),
         (None, Some(url)) => builder.set_sinks((grpc(url)?,)),
@@ -560,7 +584,9 @@ impl Recorder for RerunRecorder {
             let result =
                 rec.log_static("/summary", &rerun::TextDocument::from_markdown(summary_markdown(summary)));
             self.keep_error(result);
-            let flushed = rec.flush_blocking();
+            // A live viewer that went away must not hang the end of the run.
+            let flushed =
+                if self.live { rec.flush_with_timeout(VIEWER_FLUSH_TIMEOUT) } else { rec.flush_blocking() };
             self.keep_error(flushed);
             // Dropping the last handle writes the file's footer (its index).
             drop(rec);
@@ -577,7 +603,8 @@ impl Drop for RerunRecorder {
     fn drop(&mut self) {
         self.flush_columns();
         if let Some(rec) = self.rec.take() {
-            let _ = rec.flush_blocking();
+            let _ =
+                if self.live { rec.flush_with_timeout(VIEWER_FLUSH_TIMEOUT) } else { rec.flush_blocking() };
         }
     }
 }

@@ -99,6 +99,41 @@ pub fn describe(s: &Scenario) -> String {
         seconds(s.end.max_time_ns),
         seconds(s.sample_every_ns)
     );
+    match crate::scenario::dispersion::Dispersions::parse(s) {
+        Ok(d) if !d.is_empty() => {
+            let _ = writeln!(out, "dispersions (for descent mc):");
+            for (key, spread) in &d.keys {
+                let text = match spread {
+                    crate::scenario::dispersion::Spread::Normal { mean, sigma, min, max } => {
+                        let bounds = match (min, max) {
+                            (None, None) => String::new(),
+                            (lo, hi) => format!(
+                                " truncated to [{}, {}]",
+                                lo.map_or("-inf".into(), |v| v.to_string()),
+                                hi.map_or("inf".into(), |v| v.to_string())
+                            ),
+                        };
+                        format!("normal, mean {mean}, sigma {sigma}{bounds}")
+                    }
+                    crate::scenario::dispersion::Spread::Uniform { min, max } => {
+                        format!("uniform in [{min}, {max}]")
+                    }
+                };
+                let _ = writeln!(out, "  {key:<32} {text}");
+            }
+            for (jet, risk) in &d.jets {
+                let _ = writeln!(
+                    out,
+                    "  jet {jet:<28} fails off {} / sticks on {} per descent, between {} s and {} s",
+                    risk.fail_off, risk.stuck_on, risk.from_s, risk.to_s
+                );
+            }
+        }
+        Ok(_) => {}
+        Err(e) => {
+            let _ = writeln!(out, "dispersions: {e}");
+        }
+    }
     if !s.events.is_empty() {
         let _ = writeln!(out, "events:");
         for e in &s.events {

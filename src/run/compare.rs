@@ -23,6 +23,8 @@ pub const REFERENCE_STEP_S: f64 = 0.0001;
 #[derive(Clone, Debug, Serialize)]
 pub struct Row {
     pub method: String,
+    /// The reference solution the errors are measured against.
+    pub reference: String,
     pub step_s: Option<f64>,
     pub rtol: Option<f64>,
     pub atol: Option<f64>,
@@ -86,6 +88,7 @@ pub fn measure(base: &Scenario) -> Report {
         .skip(2)
         .map(|(&(method, h, tol), (summary, error))| Row {
             method: method.name().to_string(),
+            reference: reference_label(base),
             step_s: (method == Method::Fixed).then_some(h),
             rtol: tol.map(|t| t.rtol),
             atol: tol.map(|t| t.atol),
@@ -102,10 +105,7 @@ pub fn measure(base: &Scenario) -> Report {
         .collect();
     Report {
         scenario: base.name.clone(),
-        reference: format!(
-            "classical RK4 at h = {REFERENCE_STEP_S} s on the same event grid ({} thrusters), end state at the parachute altitude",
-            base.thrusters.mode.name()
-        ),
+        reference: reference_label(base),
         reference_self_check: (
             (reference.alpha_end_rad - coarse.alpha_end_rad).abs(),
             (reference.omega_x_end_rad_s - coarse.omega_x_end_rad_s).abs(),
@@ -114,10 +114,18 @@ pub fn measure(base: &Scenario) -> Report {
     }
 }
 
+fn reference_label(base: &Scenario) -> String {
+    format!(
+        "classical RK4 at h = {REFERENCE_STEP_S} s on the same event grid ({} thrusters), end state at the parachute altitude",
+        base.thrusters.mode.name()
+    )
+}
+
 pub fn run(scenario: &Scenario, json: bool) -> Result<Outcome, Failure> {
     let report = measure(scenario);
     if json {
-        let text = serde_json::to_string_pretty(&report).map_err(Failure::running)?;
+        // An array of rows; each names the reference it was measured against.
+        let text = serde_json::to_string_pretty(&report.rows).map_err(Failure::running)?;
         super::print(&format!("{text}\n"))?;
     } else {
         super::print(&text(&report))?;
