@@ -51,10 +51,7 @@ impl CsvRecorder {
     /// Creates the file (and its folder) and writes the header, so an unwritable path is
     /// reported before the run starts.
     pub fn create(path: &Path) -> std::io::Result<Self> {
-        if let Some(folder) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-            std::fs::create_dir_all(folder)?;
-        }
-        let mut out = BufWriter::new(File::create(path)?);
+        let mut out = super::create_file(path)?;
         writeln!(out, "{}", header())?;
         Ok(Self { out, error: None, line: String::with_capacity(256) })
     }

@@ -22,6 +22,14 @@ pub trait Recorder: Observer {
     fn finish(&mut self, summary: &Summary) -> std::io::Result<()>;
 }
 
+/// Creates `path` (and its folder) for buffered writing.
+pub fn create_file(path: &std::path::Path) -> std::io::Result<std::io::BufWriter<std::fs::File>> {
+    if let Some(folder) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(folder)?;
+    }
+    Ok(std::io::BufWriter::new(std::fs::File::create(path)?))
+}
+
 /// Formats a float in the shortest form that reads back to the same bits.
 pub fn shortest(value: f64) -> String {
     if value.is_finite() {

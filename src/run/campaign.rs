@@ -107,7 +107,7 @@ pub fn run_scenario(
 
 /// Flies one run to its end (or until an interrupt), headless and unrecorded unless an
 /// observer is given.
-fn fly(scenario: Scenario, observer: &mut dyn Observer) -> Summary {
+pub fn fly(scenario: Scenario, observer: &mut dyn Observer) -> Summary {
     let mut sim = Sim::new(scenario);
     let chunk_ns = ticks(1.0);
     while sim.is_running() {
@@ -387,12 +387,8 @@ const OUTCOMES: [&str; 18] = [
 
 impl CsvOut {
     fn create(path: &Path, dispersions: &Dispersions) -> anyhow::Result<Self> {
-        if let Some(folder) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-            std::fs::create_dir_all(folder).with_context(|| format!("cannot create {}", folder.display()))?;
-        }
-        let file =
-            std::fs::File::create(path).with_context(|| format!("cannot write CSV to {}", path.display()))?;
-        let mut out = std::io::BufWriter::new(file);
+        let mut out = crate::record::create_file(path)
+            .with_context(|| format!("cannot write CSV to {}", path.display()))?;
         let jets: Vec<JetId> = dispersions.jets.keys().copied().collect();
         let mut header: Vec<String> = vec!["run_index".into(), "run_seed".into()];
         header.extend(dispersions.keys.keys().cloned());

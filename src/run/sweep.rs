@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use super::{Failure, Outcome, interrupt, say};
 use crate::record::shortest;
 use crate::scenario::{KeyPath, Override, Scenario, doc};
-use crate::sim::{Sim, Summary};
+use crate::sim::Summary;
 
 /// One swept key and its values.
 #[derive(Clone, Debug, PartialEq)]
@@ -119,17 +119,13 @@ pub fn run(
                 if interrupt::requested() {
                     return None;
                 }
-                let mut sim = Sim::new(scenario);
-                while sim.is_running() && !interrupt::requested() {
-                    let target = sim.t_ns().saturating_add(crate::integrate::ticks(1.0));
-                    sim.advance_to(target, &mut ());
-                }
-                if sim.is_running() {
+                let summary = super::campaign::fly(scenario, &mut ());
+                if summary.end_reason == "interrupted" {
                     return None;
                 }
-                let outcome = match sim.status() {
-                    crate::sim::Status::Failed(e) => Err(e.to_string()),
-                    _ => Ok(sim.summary()),
+                let outcome = match &summary.error {
+                    Some(e) => Err(e.clone()),
+                    None => Ok(summary),
                 };
                 Some(Point { values: values.clone(), outcome })
             })
@@ -170,12 +166,8 @@ const COLUMNS: [&str; 9] = [
 ];
 
 fn open_csv(path: &std::path::Path, ranges: &[Range]) -> anyhow::Result<std::io::BufWriter<std::fs::File>> {
-    if let Some(folder) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(folder).with_context(|| format!("cannot create {}", folder.display()))?;
-    }
-    let file =
-        std::fs::File::create(path).with_context(|| format!("cannot write CSV to {}", path.display()))?;
-    let mut out = std::io::BufWriter::new(file);
+    let mut out = crate::record::create_file(path)
+        .with_context(|| format!("cannot write CSV to {}", path.display()))?;
     let mut header: Vec<String> = ranges.iter().map(|r| r.key.to_string()).collect();
     header.extend(COLUMNS.iter().map(|s| s.to_string()));
     header.push("error".into());

@@ -27,7 +27,7 @@ use crate::run::output::{self, RecordByDefault};
 use crate::run::{Failure, Outcome, interrupt, report};
 use crate::scenario::Scenario;
 use crate::sim::journal::{Journal, Replayer};
-use crate::sim::{Level, Observer, Sim, Status};
+use crate::sim::{Level, Sim, Status};
 use app::{Action, App, Effect};
 use flight::Flight;
 use pacer::Pacer;
@@ -94,30 +94,8 @@ struct Session {
     notes: Vec<String>,
 }
 
-/// Feeds the console's copy and every recorder.
-struct Feed<'a> {
-    flight: &'a mut Flight,
-    recorders: &'a mut Vec<Box<dyn Recorder>>,
-}
-
-impl Observer for Feed<'_> {
-    fn sample(&mut self, sample: &crate::sim::Sample) {
-        self.flight.sample(sample);
-        self.recorders.sample(sample);
-    }
-    fn jet_edge(&mut self, edge: &crate::sim::JetEdge) {
-        self.flight.jet_edge(edge);
-        self.recorders.jet_edge(edge);
-    }
-    fn firing(&mut self, firing: &crate::sim::Firing) {
-        self.flight.firing(firing);
-        self.recorders.firing(firing);
-    }
-    fn log(&mut self, entry: &crate::sim::LogEntry) {
-        self.flight.log(entry);
-        self.recorders.log(entry);
-    }
-}
+/// Feeds the console's copy and every recorder (the tuple observer calls both in turn).
+type Feed<'a> = (&'a mut Flight, &'a mut Vec<Box<dyn Recorder>>);
 
 impl Session {
     fn start(scenario: Scenario, output: &OutputArgs, replayer: Option<Replayer>) -> Result<Self, Failure> {
@@ -154,7 +132,7 @@ impl Session {
     }
 
     fn feed(&mut self) -> (&mut Sim, Feed<'_>) {
-        (&mut self.sim, Feed { flight: &mut self.flight, recorders: &mut self.recorders })
+        (&mut self.sim, (&mut self.flight, &mut self.recorders))
     }
 
     /// Whole steps up to `target_ns`, stopping at journal commands to apply them.
@@ -173,7 +151,7 @@ impl Session {
 
     fn apply_journal(&mut self) {
         let Some(replayer) = self.replayer.as_mut() else { return };
-        let mut feed = Feed { flight: &mut self.flight, recorders: &mut self.recorders };
+        let mut feed: Feed<'_> = (&mut self.flight, &mut self.recorders);
         let applied = self.sim.journal().len();
         if let Err(e) = replayer.apply_due(&mut self.sim, &mut feed) {
             let time_s = self.sim.time_s();
