@@ -449,6 +449,15 @@ fn write_scenario(sim: &Sim) -> Result<PathBuf, String> {
         output::default_recording_path(&format!("{}-edited", scenario.name), folder).with_extension("toml");
     let mut doc = scenario.doc.clone();
     pin_table(&mut doc, scenario, folder)?;
+    // The law as it stands: off is a scenario value; manual control exists only here.
+    let law = match sim.control_mode() {
+        crate::control::ControlMode::Off => Some("off"),
+        crate::control::ControlMode::Bellman => Some("bellman"),
+        crate::control::ControlMode::Manual => None,
+    };
+    if let (Some(law), Some(toml::Value::Table(control))) = (law, doc.get_mut("control")) {
+        control.insert("law".into(), law.into());
+    }
     let faults: Vec<toml::Value> = crate::control::JetId::ALL
         .iter()
         .filter_map(|&jet| {
@@ -472,7 +481,7 @@ fn write_scenario(sim: &Sim) -> Result<PathBuf, String> {
     }
     let body = toml::to_string(&doc).map_err(|e| e.to_string())?;
     let header = format!(
-        "# Written by the descent console at t = {:.3} s of a `{}` flight: the scenario with every\n# value changed during the flight, and the jets' faults at that time as events at t = 0.\n",
+        "# Written by the descent console at t = {:.3} s of a `{}` flight: the scenario with every\n# value changed during the flight, the control law in command (manual control is kept as\n# the scenario's law), and the jets' faults at that time as events at t = 0.\n",
         sim.time_s(),
         scenario.name
     );
