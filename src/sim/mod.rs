@@ -648,7 +648,7 @@ impl Sim {
         let text = format!(
             "averaging assumption violated: phase rate {:.4} rad/s is below eps*K = {:.4} rad/s",
             self.physics.model.phase_rate_rad_s(&self.x).abs(),
-            self.decay_rate_limit()
+            self.decay_rate_limit_rad_s
         );
         self.log(observer, Level::Warning, text);
     }
@@ -664,12 +664,6 @@ impl Sim {
         self.log(observer, Level::Warning, text);
     }
 
-    /// ε·max(K_α, K_ω) while the law is in command: the controlled decay rate the phase
-    /// must outrun for averaging to hold.
-    fn decay_rate_limit(&self) -> f64 {
-        self.decay_rate_limit_rad_s
-    }
-
     fn compute_averaged_decay(physics: &Physics) -> [f64; 2] {
         let (k_alpha, k_omega) = physics.active_gains();
         [physics.model.epsilon * k_alpha, physics.model.epsilon * k_omega]
@@ -681,6 +675,8 @@ impl Sim {
         self.averaged_decay_per_s = Self::compute_averaged_decay(&self.physics);
     }
 
+    /// ε·max(K_α, K_ω) while the law is in command: the controlled decay rate the phase
+    /// must outrun for averaging to hold.
     fn compute_decay_rate_limit(physics: &Physics) -> f64 {
         let (k_alpha, k_omega) = physics.active_gains();
         physics.model.epsilon * k_alpha.max(k_omega)

@@ -92,19 +92,30 @@ pub trait Observer {
 /// Observes nothing (the fastest run).
 impl Observer for () {}
 
+/// Forwards every observer method to the observer behind a pointer (`**self`).
+macro_rules! forward_observer {
+    () => {
+        fn sample(&mut self, sample: &Sample) {
+            (**self).sample(sample)
+        }
+        fn jet_edge(&mut self, edge: &JetEdge) {
+            (**self).jet_edge(edge)
+        }
+        fn firing(&mut self, firing: &Firing) {
+            (**self).firing(firing)
+        }
+        fn log(&mut self, entry: &LogEntry) {
+            (**self).log(entry)
+        }
+    };
+}
+
 impl<T: Observer + ?Sized> Observer for &mut T {
-    fn sample(&mut self, sample: &Sample) {
-        (**self).sample(sample)
-    }
-    fn jet_edge(&mut self, edge: &JetEdge) {
-        (**self).jet_edge(edge)
-    }
-    fn firing(&mut self, firing: &Firing) {
-        (**self).firing(firing)
-    }
-    fn log(&mut self, entry: &LogEntry) {
-        (**self).log(entry)
-    }
+    forward_observer!();
+}
+
+impl<T: Observer + ?Sized> Observer for Box<T> {
+    forward_observer!();
 }
 
 /// Two observers in turn.
@@ -140,20 +151,5 @@ impl<T: Observer> Observer for Vec<T> {
     }
     fn log(&mut self, entry: &LogEntry) {
         self.iter_mut().for_each(|o| o.log(entry));
-    }
-}
-
-impl<T: Observer + ?Sized> Observer for Box<T> {
-    fn sample(&mut self, sample: &Sample) {
-        (**self).sample(sample)
-    }
-    fn jet_edge(&mut self, edge: &JetEdge) {
-        (**self).jet_edge(edge)
-    }
-    fn firing(&mut self, firing: &Firing) {
-        (**self).firing(firing)
-    }
-    fn log(&mut self, entry: &LogEntry) {
-        (**self).log(entry)
     }
 }

@@ -32,28 +32,9 @@ from pathlib import Path
 import numpy as np
 import rerun as rr
 
-SCALARS = [
-    "/trajectory/altitude_m",
-    "/trajectory/velocity_m_s",
-    "/trajectory/flight_path_angle_rad",
-    "/trajectory/dynamic_pressure_pa",
-    "/trajectory/mach",
-    "/attitude/alpha_rad",
-    "/attitude/alpha_avg_rad",
-    "/attitude/omega_x_rad_s",
-    "/attitude/omega_x_avg_rad_s",
-    "/attitude/theta_rad",
-    "/validity/k_alpha",
-    "/validity/k_alpha_bound",
-    "/validity/k_omega",
-    "/validity/phase_rate_rad_s",
-    "/validity/decay_limit_rad_s",
-    "/control/torque/roll_cmd_n_m",
-    "/control/torque/roll_n_m",
-    "/control/torque/transverse_cmd_n_m",
-    "/control/torque/transverse_n_m",
-    "/control/propellant_kg",
-]
+# The layout the checker requires (one list, in the checker).
+from check_recording import REQUIRED_SCALARS as SCALARS  # noqa: E402
+
 JETS = ["roll+", "roll-", "transverse+", "transverse-"]
 WORDS = {"roll+": "roll_plus", "roll-": "roll_minus", "transverse+": "transverse_plus", "transverse-": "transverse_minus"}
 THRUST_N = 40.0
