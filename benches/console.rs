@@ -9,7 +9,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use descent::scenario::load;
 use descent::sim::Sim;
 use descent::tui::app::{App, Window};
-use descent::tui::flight::Flight;
+use descent::tui::history::History;
 use descent::tui::view::{self, Pace, Screen, Theme};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
@@ -20,7 +20,7 @@ fn frame_benchmarks(c: &mut Criterion) {
         [("t60_last60s", 60.0, Window::Last(60)), ("deployed_whole_flight", f64::INFINITY, Window::Whole)]
     {
         let mut sim = Sim::new(load("bakry2022", &[]).unwrap());
-        let mut flight = Flight::default();
+        let mut flight = History::default();
         if until_s.is_finite() {
             sim.advance_to(descent::integrate::ticks(until_s), &mut flight);
         } else {

@@ -1,6 +1,8 @@
 //! A full `bakry2022` descent (ideal jets, fixed 1 ms Euler, no output) through the
 //! engine, against a hand-written tight loop of the same equations (no framework, no
-//! allocation): the engine's overhead per step is the ratio of the two.
+//! allocation): the engine's overhead per step is the ratio of the two. Then the same
+//! descent with pulse jets on both attitude models (docs/model.md section 13): the cost of
+//! a rigid-body step against a paper-model step.
 //!
 //! cargo bench --bench engine
 
@@ -8,86 +10,16 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use descent::model::AtmosphereTable;
 use descent::scenario::{Override, Scenario, load};
 use descent::sim::Sim;
+
+#[path = "support/tight_loop.rs"]
+mod tight_loop;
+use tight_loop::TightLoop;
 
 fn scenario() -> Scenario {
     let overrides = [Override::parse("thrusters.mode=ideal").unwrap()];
     load("bakry2022", &overrides).unwrap()
-}
-
-/// The baseline: MODEL.md sections 2–6 written out inline, ending at 10 km.
-struct TightLoop {
-    altitudes_m0: f64,
-    spacing_m: f64,
-    ln_density: Vec<f64>,
-    slope: Vec<f64>,
-}
-
-impl TightLoop {
-    fn new() -> Self {
-        let text = include_str!("../scenarios/atmospheres/mars_gram_2010_nominal.csv");
-        let mut h = Vec::new();
-        let mut ln = Vec::new();
-        for line in text.lines().filter(|l| !l.starts_with('#')).skip(1) {
-            let mut f = line.split(',');
-            h.push(f.next().unwrap().parse::<f64>().unwrap());
-            ln.push(f.next().unwrap().parse::<f64>().unwrap().ln());
-        }
-        let slope = (0..h.len() - 1).map(|i| (ln[i + 1] - ln[i]) / (h[i + 1] - h[i])).collect();
-        // Sanity: the same table the engine reads.
-        assert!(AtmosphereTable::from_csv(text).is_ok());
-        Self { altitudes_m0: h[0], spacing_m: h[1] - h[0], ln_density: ln, slope }
-    }
-
-    /// Returns (steps, α at the end).
-    fn run(&self) -> (u64, f64) {
-        let (r0, g0, m, s, l, ix, i) =
-            (3_390_000.0, 3.86, 576.0, std::f64::consts::PI * 1.25 * 1.25, 2.0, 270.0, 221.4);
-        let (cx1, mz10, eps) = (0.4, -0.0005, 4e-4);
-        // m̄_A = 40·√2, θ1 = −3π/4, m̄_xA = 60·√2, θ2 = −π/4 for the paper's coefficients.
-        let (m_a, theta1, m_xa, theta2) = (
-            40.0 * std::f64::consts::SQRT_2,
-            -3.0 * std::f64::consts::FRAC_PI_4,
-            60.0 * std::f64::consts::SQRT_2,
-            -std::f64::consts::FRAC_PI_4,
-        );
-        let (k_alpha, k_omega) = (200.0, 223.60679774997897);
-        let ix_bar = ix / i;
-        let h = 1e-3;
-        let (mut v, mut gamma, mut alt, mut wx, mut alpha, mut theta) =
-            (3500.0_f64, -0.17_f64, 100_000.0_f64, 0.24_f64, 0.32_f64, 0.2 * std::f64::consts::PI);
-        let mut steps = 0;
-        let last = self.ln_density.len() - 2;
-        while alt > 10_000.0 {
-            let k = (((alt - self.altitudes_m0) / self.spacing_m).floor() as usize).min(last);
-            let rho = (self.ln_density[k]
-                + self.slope[k] * (alt - (self.altitudes_m0 + k as f64 * self.spacing_m)))
-                .exp();
-            let q = 0.5 * rho * v * v;
-            let ratio = r0 / (r0 + alt);
-            let g = g0 * ratio * ratio;
-            let omega = (-mz10 * q * s * l / i).sqrt();
-            let ka = 0.5 * m_a * omega;
-            let kw = m_xa * omega * omega;
-            let (sg, cg) = gamma.sin_cos();
-            let dv = -q * s * cx1 / m - g * sg;
-            let dgamma = (v / (r0 + alt) - g / v) * cg;
-            let dh = v * sg;
-            let dwx = -eps * kw / ix_bar * (theta + theta2).sin() - eps * k_omega * wx;
-            let dalpha = -eps * ka * (theta + theta1).cos() - eps * k_alpha * alpha;
-            let dtheta = (1.0 - ix_bar) * wx;
-            v += h * dv;
-            gamma += h * dgamma;
-            alt += h * dh;
-            wx += h * dwx;
-            alpha += h * dalpha;
-            theta += h * dtheta;
-            steps += 1;
-        }
-        (steps, alpha)
-    }
 }
 
 fn descent_benchmarks(c: &mut Criterion) {
@@ -116,6 +48,52 @@ fn descent_benchmarks(c: &mut Criterion) {
     group.bench_function("tight_loop", |b| b.iter(|| black_box(baseline.run())));
     group.finish();
     report_ratio(&base, &baseline, engine_steps);
+    attitude_models(c);
+}
+
+fn pulse_scenario(model: &str) -> Scenario {
+    let overrides = [Override::parse(&format!("attitude.model={model}")).unwrap()];
+    load("bakry2022", &overrides).unwrap()
+}
+
+fn fly(scenario: &Scenario) -> u64 {
+    let mut sim = Sim::new(scenario.clone());
+    sim.run(&mut ());
+    black_box(sim.state().alpha_rad);
+    sim.counters().steps
+}
+
+/// Pulse jets, fixed 1 ms: ns per step of each attitude model, from criterion and from
+/// interleaved medians.
+fn attitude_models(c: &mut Criterion) {
+    let models = ["paper", "rigid_body"].map(|m| (m, pulse_scenario(m)));
+    let mut group = c.benchmark_group("bakry2022_descent_pulse_fixed_1ms");
+    group.sample_size(10);
+    for (name, scenario) in &models {
+        group.throughput(Throughput::Elements(fly(scenario)));
+        group.bench_function(*name, |b| b.iter(|| fly(black_box(scenario))));
+    }
+    group.finish();
+    let mut times = [Vec::new(), Vec::new()];
+    let mut steps = [0; 2];
+    for _ in 0..15 {
+        for (i, (_, scenario)) in models.iter().enumerate() {
+            let start = Instant::now();
+            steps[i] = fly(scenario);
+            times[i].push(start.elapsed().as_secs_f64());
+        }
+    }
+    let ns = |i: usize| {
+        let mut v = times[i].clone();
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2] * 1e9 / steps[i] as f64
+    };
+    eprintln!(
+        "interleaved medians, pulse jets: paper {:.1} ns/step, rigid_body {:.1} ns/step, ratio {:.2}x",
+        ns(0),
+        ns(1),
+        ns(1) / ns(0)
+    );
 }
 
 /// The ratio engine / tight loop from interleaved runs (medians of 41 each), which is less

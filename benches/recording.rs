@@ -28,7 +28,7 @@ fn fly(scenario: &Scenario, record_to: Option<&std::path::Path>) -> (f64, u64, u
             sim.run(&mut counter);
         }
         Some(path) => {
-            let target = RerunTarget { path: Some(path.to_path_buf()), connect_url: None };
+            let target = RerunTarget { path: Some(path.to_path_buf()), connect_url: None, exclusive: false };
             let mut recorder = RerunRecorder::start(scenario, &target).unwrap();
             sim.run(&mut (&mut counter, &mut recorder));
             recorder.finish(&sim.summary()).unwrap();

@@ -1,16 +1,12 @@
-//! The command line (clap derive): subcommands and their flags, no logic.
+//! The command line (clap derive): subcommands and their flags, and their conversion to
+//! the front ends' option structs; no logic.
 
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 
-pub const EXIT_CODES: &str = "\
-Exit codes:
-  0    run completed and criteria met
-  1    run completed, criteria not met (including ending at the ground or the time limit)
-  2    something was wrong before the run started (usage, scenario, an unwritable output path)
-  3    the run failed while running (divergence, I/O)
-  130  interrupted (Ctrl-C / SIGINT / SIGTERM)";
+use crate::session::EXIT_CODES;
+use crate::session::options::{CampaignOptions, OutputOptions, Range, RecordOptions, Shard, SweepOptions};
 
 #[derive(Debug, Parser)]
 #[command(
@@ -38,7 +34,7 @@ pub enum Command {
     /// Validate a scenario and print its resolved parameters
     #[command(after_help = EXIT_CODES)]
     Check(CheckArgs),
-    /// Compare fixed- and variable-step Euler against a high-accuracy reference solution
+    /// Compare fixed- and variable-step Euler against a reference solution, or (--models) the paper and rigid-body attitude models
     #[command(after_help = EXIT_CODES)]
     Compare(CompareArgs),
     /// Re-run a console flight's journal headless, to a bit-identical result
@@ -47,6 +43,9 @@ pub enum Command {
     /// Monte Carlo campaign over the scenario's [dispersions]
     #[command(after_help = MC_HELP)]
     Mc(McArgs),
+    /// Summarize a whole campaign from the CSVs of its shards (or their concatenation)
+    #[command(after_help = SUMMARIZE_HELP)]
+    Summarize(SummarizeArgs),
     /// Fly a grid over one or two scenario keys
     #[command(after_help = EXIT_CODES)]
     Sweep(SweepArgs),
@@ -116,7 +115,8 @@ on --jobs; --shard I/N runs the I-th contiguous block of the indices, and the sh
 `descent sim SCENARIO --seed S --run-index K`.
 
 Exit codes: 0 campaign completed (1 with --min-pass-rate when the pass rate is below it);
-2 bad usage or scenario; 3 I/O failure; 130 interrupted (finished runs are kept).";
+2 bad usage or scenario; 3 I/O failure; 130 interrupted (Ctrl-C, SIGTERM, SIGHUP, SIGQUIT; the finished
+runs are kept: those whose flight had ended, in index order, so the kept indices may have gaps).";
 
 #[derive(Debug, Args)]
 pub struct McArgs {
@@ -136,7 +136,7 @@ pub struct McArgs {
     pub csv: Option<PathBuf>,
     /// Run only the I-th of N contiguous blocks of the run indices (1-based)
     #[arg(long, value_name = "I/N")]
-    pub shard: Option<crate::run::campaign::Shard>,
+    pub shard: Option<Shard>,
     /// Record the K worst runs as .rrd files in recordings/
     #[arg(long, value_name = "K", default_value_t = 0)]
     pub record_worst: usize,
@@ -148,13 +148,32 @@ pub struct McArgs {
     pub quiet: bool,
 }
 
+pub const SUMMARIZE_HELP: &str = "\
+Prints every line `descent mc` prints for the whole campaign but the jobs and wall-time line:
+the pass rate with its Wilson interval, the end reasons, the percentiles and the worst runs
+with the command that reproduces them. The rows must share their campaign_scenario,
+campaign_seed and campaign_runs columns, and no run index may repeat.
+
+Exit codes: 0 every run of the campaign is there; 1 some run indices are missing (they are
+listed); 2 the CSVs cannot be read, or mix campaigns, or repeat a run.";
+
+#[derive(Debug, Args)]
+pub struct SummarizeArgs {
+    /// Campaign CSVs written by `descent mc --csv` (shards in any order)
+    #[arg(value_name = "CSV", required = true)]
+    pub csvs: Vec<PathBuf>,
+    /// Print the summary as one JSON object
+    #[arg(long)]
+    pub json: bool,
+}
+
 #[derive(Debug, Args)]
 pub struct SweepArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     /// KEY=START:STOP:COUNT, KEY=log:START:STOP:COUNT or KEY=a,b,c (once or twice)
     #[arg(long = "set-range", value_name = "KEY=SPEC", required = true)]
-    pub set_range: Vec<crate::run::sweep::Range>,
+    pub set_range: Vec<Range>,
     /// Write the outcome table as CSV
     #[arg(long, value_name = "PATH")]
     pub csv: Option<PathBuf>,
@@ -198,7 +217,51 @@ pub struct CheckArgs {
 pub struct CompareArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
-    /// Print the rows as a JSON array
+    /// Print the rows as a JSON array (with --models: the report as a JSON object)
     #[arg(long)]
     pub json: bool,
+    /// Compare the attitude models (paper, rigid_body) instead of the integrators
+    #[arg(long)]
+    pub models: bool,
+    /// With --models: write both alpha and omega_x histories on one time grid to this CSV file
+    #[arg(long, value_name = "PATH", requires = "models")]
+    pub csv: Option<std::path::PathBuf>,
+}
+
+impl From<&RecordArgs> for RecordOptions {
+    fn from(args: &RecordArgs) -> Self {
+        Self { record: args.record.clone(), no_record: args.no_record, connect: args.connect.clone() }
+    }
+}
+
+impl From<&OutputArgs> for OutputOptions {
+    fn from(args: &OutputArgs) -> Self {
+        Self {
+            json: args.json,
+            csv: args.csv.clone(),
+            quiet: args.quiet,
+            recording: RecordOptions::from(&args.recording),
+        }
+    }
+}
+
+impl From<&McArgs> for CampaignOptions {
+    fn from(args: &McArgs) -> Self {
+        Self {
+            runs: args.runs,
+            seed: args.seed,
+            jobs: args.jobs,
+            shard: args.shard,
+            csv: args.csv.clone(),
+            record_worst: args.record_worst,
+            min_pass_rate: args.min_pass_rate,
+            quiet: args.quiet,
+        }
+    }
+}
+
+impl From<&SweepArgs> for SweepOptions {
+    fn from(args: &SweepArgs) -> Self {
+        Self { ranges: args.set_range.clone(), csv: args.csv.clone(), jobs: args.jobs }
+    }
 }

@@ -6,10 +6,10 @@ use clap::Parser;
 
 fn main() -> ExitCode {
     let cli = descent::cli::Cli::parse();
-    match descent::run::dispatch(cli) {
+    match descent::app::dispatch(cli) {
         Ok(outcome) => ExitCode::from(outcome.exit_code()),
         Err(failure) => {
-            descent::run::say(&format!("{:#}", failure.error));
+            descent::session::say(&format!("{:#}", failure.error));
             ExitCode::from(failure.exit_code)
         }
     }

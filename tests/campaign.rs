@@ -95,7 +95,9 @@ fn the_summary_reports_a_pass_rate_with_its_interval_and_the_worst_runs() {
     assert!(text.contains("pass rate"), "{text}");
     assert!(text.contains("95 % Wilson interval"), "{text}");
     assert!(text.contains("worst runs"), "{text}");
-    assert!(text.contains("descent sim bakry2022-dispersed --seed 3 --run-index"), "{text}");
+    // The reproduce command carries the campaign's --set overrides, so it flies the same run.
+    let reproduce = format!("descent sim bakry2022-dispersed --set {} --seed 3 --run-index", SHORT[1]);
+    assert!(text.contains(&reproduce), "{text}");
     // Time-limited flights never reach the parachute: nobody passes.
     assert!(text.contains("pass rate 0.0 % (0 of 6)"), "{text}");
     descent(dir.path())
@@ -208,4 +210,53 @@ fn a_sweep_flies_its_grid() {
         .assert()
         .code(2)
         .stderr(predicate::str::contains("vehicle.mass_kg"));
+}
+
+#[test]
+fn summarize_reads_shards_in_any_order_as_the_whole_campaign() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |args: &[&str]| {
+        let out = descent(dir.path())
+            .args(["mc", "bakry2022-dispersed", "--runs", "30", "--seed", "9"])
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let whole = run(&["--csv", "whole.csv"]);
+    for i in 1..=3 {
+        run(&["--shard", &format!("{i}/3"), "--csv", &format!("s{i}.csv"), "--quiet"]);
+    }
+    let summarize = |files: &[&str]| descent(dir.path()).arg("summarize").args(files).output().unwrap();
+    let out = summarize(&["s3.csv", "s1.csv", "s2.csv"]);
+    assert!(out.status.success());
+    let expected: String =
+        whole.lines().filter(|l| !l.contains(" s wall, ")).map(|l| format!("{l}\n")).collect();
+    assert_eq!(String::from_utf8(out.stdout).unwrap(), expected);
+    // Every row names its campaign, identically in every shard.
+    let text = std::fs::read_to_string(dir.path().join("s2.csv")).unwrap();
+    assert!(text.lines().next().unwrap().ends_with("campaign_scenario,campaign_seed,campaign_runs"));
+    assert!(text.lines().skip(1).all(|l| l.ends_with(",bakry2022-dispersed,9,30")));
+    // Gaps and repeats.
+    let out = summarize(&["s1.csv", "s3.csv"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("10 of 30 runs are missing: 10-19"));
+    let out = summarize(&["s1.csv", "s1.csv"]);
+    assert_eq!(out.status.code(), Some(2));
+    let out = summarize(&["whole.csv", "--json"]);
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["runs"], 30);
+    assert!(json["wilson_95_percent"].as_array().is_some_and(|a| a.len() == 2));
+}
+
+#[test]
+fn a_campaign_flies_on_the_rigid_body_independent_of_jobs() {
+    let dir = tempfile::tempdir().unwrap();
+    let rigid = ["--set", "attitude.model=rigid_body"];
+    let (one, _) = mc(dir.path(), &[&["--jobs", "1"][..], &rigid[..]].concat());
+    let (two, _) = mc(dir.path(), &[&["--jobs", "2"][..], &rigid[..]].concat());
+    assert_eq!(one, two, "--jobs 1 and --jobs 2 give the same CSV on rigid_body");
+    let (paper, _) = mc(dir.path(), &["--jobs", "2"]);
+    assert_ne!(one, paper, "the rigid body flies differently from the paper model");
 }

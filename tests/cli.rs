@@ -541,3 +541,100 @@ fn a_recording_goes_to_recordings_by_default_and_record_chooses_the_path() {
         .code(1)
         .stderr(predicate::str::contains("RERUN=off is set: no recording written"));
 }
+
+#[test]
+fn the_deadband_law_flies_and_has_no_averaged_prediction() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("deadband.csv");
+    let out = descent()
+        .args(["sim", "bakry2022", "--set", "control.law=deadband", "--no-record", "--json", "--csv"])
+        .arg(&csv)
+        .assert()
+        .success();
+    let json: serde_json::Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    assert_eq!(json["control"], "deadband");
+    assert_eq!(json["alpha_avg_end_rad"], serde_json::Value::Null);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let avg = header.iter().position(|c| *c == "alpha_avg_rad").unwrap();
+    let row: Vec<&str> = text.lines().nth(5).unwrap().split(',').collect();
+    assert_eq!(row.len(), header.len());
+    assert_eq!(row[avg], "", "the averaged prediction is an empty cell");
+    descent()
+        .args(["check", "bakry2022", "--set", "control.law=deadband"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("n/a (law has no gains)"))
+        .stdout(predicate::str::contains("control.deadband.alpha_outer_rad"));
+}
+
+#[test]
+fn deadband_keys_are_range_checked_and_unknown_ones_refused() {
+    let cases: [(&[&str], &str); 4] = [
+        (&["control.deadband.alpha_inner_rad=0.5"], "must be at most control.deadband.alpha_outer_rad"),
+        (&["control.deadband.alpha_outer_rad=-1"], "must be > 0"),
+        (&["control.deadband.omega_x_rate_gain_s=\"x\""], "expected a number"),
+        (&["control.deadband.alpha_outr_rad=0.1"], "unknown key"),
+    ];
+    for (sets, message) in cases {
+        let mut cmd = descent();
+        cmd.args(["check", "bakry2022"]);
+        for set in sets {
+            cmd.args(["--set", set]);
+        }
+        let out = cmd.assert().code(2);
+        let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
+        assert!(stderr.contains(message), "{sets:?}: {stderr}");
+        assert!(stderr.contains(sets[0].split('=').next().unwrap()), "names the key: {stderr}");
+    }
+    let in_file = bad(
+        |t| format!("{t}\n[control.deadband]\nalpha_inner_rad = 0.02\n"),
+        &["control.deadband.alpha_inner_rad", "must be at most"],
+    );
+    assert!(in_file.contains("case.toml:"), "{in_file}");
+}
+
+#[test]
+fn compare_models_prints_both_columns_and_writes_both_histories() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("models.csv");
+    let args = ["compare", "bakry2022", "--models", "--set", "end.max_time_s=20", "--csv"];
+    let out = descent().args(args).arg(&csv).assert().success();
+    let text = String::from_utf8_lossy(&out.get_output().stdout).into_owned();
+    let header = text.lines().find(|l| l.contains("paper")).unwrap_or_default();
+    assert!(header.contains("rigid_body"), "{text}");
+    for row in ["alpha at deploy", "omega_x at deploy", "first below", "settled", "pulses", "propellant"] {
+        assert!(text.contains(row), "{row} in {text}");
+    }
+    assert!(text.contains("largest difference"), "{text}");
+    let table = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = table.lines();
+    assert_eq!(
+        lines.next(),
+        Some("time_s,alpha_paper_rad,alpha_rigid_body_rad,omega_x_paper_rad_s,omega_x_rigid_body_rad_s")
+    );
+    // 20 s at the 0.1 s sample grid: the entry, 200 grid points (the last at the time limit).
+    assert_eq!(lines.count(), 201);
+    let json =
+        descent().args(["compare", "bakry2022", "--models", "--json", "--set", "end.max_time_s=20"]).assert();
+    let report: serde_json::Value = serde_json::from_slice(&json.get_output().stdout).unwrap();
+    assert_eq!(report["columns"][0]["model"], "paper");
+    assert_eq!(report["columns"][1]["model"], "rigid_body");
+}
+
+#[test]
+fn a_rigid_body_csv_adds_the_body_rates_after_every_other_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("rigid.csv");
+    let args = ["sim", "bakry2022", "--quiet", "--no-record", "--set", "attitude.model=rigid_body"];
+    // A time limit is an end with the criteria not met: exit code 1.
+    descent().args(args).args(["--set", "end.max_time_s=5", "--csv"]).arg(&csv).assert().code(1);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header = text.lines().next().unwrap();
+    assert!(
+        header.ends_with(",propellant_kg,body_rate_x_rad_s,body_rate_y_rad_s,body_rate_z_rad_s"),
+        "{header}"
+    );
+    let first: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
+    assert_eq!(first[first.len() - 3], "0.24", "the entry roll rate is the body roll rate");
+}

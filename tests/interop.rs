@@ -3,8 +3,10 @@
 //! bit, jet edges match the CSV's jet columns and the firings match the summary — after a
 //! normal end, after SIGINT or SIGTERM mid-run, and after a run that diverged.
 //!
-//! The Python is `$DESCENT_PYTHON`, else `.venv/bin/python`. Without either the tests are
-//! skipped with a message, except under CI (`CI` set), where that is a failure.
+//! They need that reader, so they are ignored by `cargo test` (which reports them as
+//! ignored, never as passed); run them with
+//! `DESCENT_PYTHON="$(.ci/setup-python | tail -n 1)" cargo test --locked --test interop -- --ignored`
+//! (CI does). The Python is `$DESCENT_PYTHON`, else `.venv/bin/python`; without either they fail.
 #![cfg(feature = "rerun")]
 
 use std::path::{Path, PathBuf};
@@ -15,16 +17,12 @@ fn python() -> Option<PathBuf> {
     let candidate = std::env::var_os("DESCENT_PYTHON")
         .map(PathBuf::from)
         .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python"));
-    if candidate.exists() {
-        return Some(candidate);
-    }
     assert!(
-        std::env::var_os("CI").is_none(),
-        "CI needs the Python reader: run .ci/setup-python (looked for {})",
+        candidate.exists(),
+        "these tests need the Python reader: run .ci/setup-python (looked for {})",
         candidate.display()
     );
-    eprintln!("skipped: no Python reader at {} (run .ci/setup-python)", candidate.display());
-    None
+    Some(candidate)
 }
 
 /// Runs the checker on a run's three outputs and asserts it passes.
@@ -63,6 +61,7 @@ fn descent() -> Command {
 }
 
 #[test]
+#[ignore = "needs the official Python reader (see the module docs)"]
 fn a_finished_run_reads_back_bit_exact() {
     let Some(python) = python() else { return };
     let dir = tempfile::tempdir().unwrap();
@@ -72,6 +71,7 @@ fn a_finished_run_reads_back_bit_exact() {
 }
 
 #[test]
+#[ignore = "needs the official Python reader (see the module docs)"]
 fn a_diverged_run_still_leaves_a_readable_recording() {
     let Some(python) = python() else { return };
     let dir = tempfile::tempdir().unwrap();
@@ -94,6 +94,7 @@ fn interrupted(dir: &Path, signal: &str, after: Duration) -> Output {
 
 #[cfg(unix)]
 #[test]
+#[ignore = "needs the official Python reader (see the module docs)"]
 fn sigint_mid_run_leaves_a_complete_recording() {
     let Some(python) = python() else { return };
     let dir = tempfile::tempdir().unwrap();
@@ -107,6 +108,7 @@ fn sigint_mid_run_leaves_a_complete_recording() {
 
 #[cfg(unix)]
 #[test]
+#[ignore = "needs the official Python reader (see the module docs)"]
 fn sigterm_mid_run_leaves_a_complete_recording() {
     let Some(python) = python() else { return };
     let dir = tempfile::tempdir().unwrap();

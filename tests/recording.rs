@@ -47,7 +47,7 @@ fn read_scalars(path: &Path) -> (Rows, Vec<String>) {
 fn record(sets: &[&str], path: &Path) -> (MemoryRecorder, Summary) {
     let overrides: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
     let scenario = load("bakry2022", &overrides).unwrap();
-    let target = RerunTarget { path: Some(path.to_path_buf()), connect_url: None };
+    let target = RerunTarget { path: Some(path.to_path_buf()), connect_url: None, exclusive: false };
     let mut recorder = RerunRecorder::start(&scenario, &target).unwrap();
     let mut memory = MemoryRecorder::default();
     let mut sim = Sim::new(scenario);
@@ -64,7 +64,7 @@ fn a_recording_reads_back_with_the_sdk_decoder_bit_exact() {
     let path = dir.path().join("new/folder/run.rrd");
     // More than one batch of samples (2048) so several chunks per entity are read back.
     let (memory, summary) = record(&["end.max_time_s=300", "output.sample_every_s=0.05"], &path);
-    assert_eq!(summary.end_reason, "parachute");
+    assert_eq!(summary.end_reason, descent::sim::RunEnd::Parachute);
     let (rows, statics) = read_scalars(&path);
 
     for entity in ["/scenario", "/summary", "/world/capsule/body"] {
@@ -92,7 +92,7 @@ fn a_recording_reads_back_with_the_sdk_decoder_bit_exact() {
     check("/attitude/alpha_rad", &|s| s.state.alpha_rad);
     check("/attitude/omega_x_rad_s", &|s| s.state.roll_rate_rad_s);
     check("/trajectory/altitude_m", &|s| s.state.altitude_m);
-    check("/attitude/alpha_avg_rad", &|s| s.alpha_avg_rad);
+    check("/attitude/alpha_avg_rad", &|s| s.alpha_avg_rad.expect("the Bellman law has gains"));
 
     // Every jet edge, at its exact tick; one firing row per commanded firing.
     for jet in descent::control::JetId::ALL {
@@ -114,7 +114,34 @@ fn a_recording_reads_back_with_the_sdk_decoder_bit_exact() {
 #[test]
 fn an_unwritable_recording_path_is_an_error_before_the_run() {
     let scenario = load("bakry2022", &[]).unwrap();
-    let target = RerunTarget { path: Some("/proc/nope/run.rrd".into()), connect_url: None };
+    let target = RerunTarget { path: Some("/proc/nope/run.rrd".into()), connect_url: None, exclusive: false };
     let error = RerunRecorder::start(&scenario, &target).err().expect("must fail");
     assert!(error.to_string().contains("/proc/nope"), "{error}");
+}
+
+/// On the rigid body the recording logs the body rates, exactly as sampled; the paper
+/// model's recording has no such series.
+#[test]
+fn a_rigid_body_recording_logs_the_body_rates() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("rigid.rrd");
+    let (memory, _) = record(&["attitude.model=rigid_body", "end.max_time_s=20"], &path);
+    let (rows, _) = read_scalars(&path);
+    for (axis, entity) in
+        ["/attitude/body_rate_x_rad_s", "/attitude/body_rate_y_rad_s", "/attitude/body_rate_z_rad_s"]
+            .into_iter()
+            .enumerate()
+    {
+        let series = &rows[entity];
+        assert_eq!(series.len(), memory.samples.len(), "{entity}: one row per sample");
+        for (sample, (t_ns, values)) in memory.samples.iter().zip(series) {
+            assert_eq!(*t_ns, sample.t_ns);
+            let body = sample.body.expect("a rigid-body sample carries the body rates");
+            assert_eq!(values.as_slice(), &[body.body_rates_rad_s[axis]], "{entity} at {t_ns} ns");
+        }
+    }
+    let paper = dir.path().join("paper.rrd");
+    record(&["end.max_time_s=5"], &paper);
+    let (rows, _) = read_scalars(&paper);
+    assert!(!rows.contains_key("/attitude/body_rate_x_rad_s"));
 }

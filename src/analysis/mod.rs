@@ -1,7 +1,8 @@
-//! The averaged closed loop and its Z-transform solution (MODEL.md section 9): the Euler
+//! The averaged closed loop and its Z-transform solution (docs/model.md section 9): the Euler
 //! map x(n+1) = Φ·x(n), Φ = diag(λ_α, λ_ω), λ = 1 − ε·h·K, and its closed form; and the
 //! statistics of campaigns.
 
+pub mod normal;
 pub mod stats;
 
 /// λ = 1 − ε·h·K: one Euler step of the averaged loop ⟨dx/dt⟩ = −ε·K·x.

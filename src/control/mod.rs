@@ -1,19 +1,28 @@
-//! Attitude control: the law's signals u (trait [`ControlLaw`], the Bellman law of
-//! MODEL.md section 6), the mapping between u and jet torques, and the jets in pulse and
-//! ideal mode with their faults (MODEL.md section 7).
+//! Attitude control: the registry of control laws (trait [`ControlLaw`]; the paper's
+//! Bellman law of docs/model.md section 6 and the deadband law of section 12), the mapping
+//! between the paper's signals u and jet torques, and the jets in pulse and ideal mode with
+//! their faults (docs/model.md section 7).
 
 pub mod jets;
 pub mod law;
 pub mod pulse;
 
+pub use bellman::{BellmanLaw, Weights};
+pub use deadband::DeadbandLaw;
 pub use jets::{Channel, Jet, JetBank, JetFault, JetId, Polarity};
-pub use law::{BellmanLaw, ControlLaw, Signals};
+pub use law::{ControlLaw, Demand, Gains, LawSpec, LawValues, Parameter, Plant, Signals};
 pub use pulse::{PulseChannel, PulsePlan};
 
-use crate::model::{ControlRates, Environment, Vehicle};
+use crate::model::{ControlRates, Environment, State, Vehicle};
+
+// The laws `control.law` can name: adding a law is its file beside this one and one line here.
+law::laws! {
+    Bellman => bellman::BellmanLaw,
+    Deadband => deadband::DeadbandLaw,
+}
 
 /// Below this precession frequency the transverse channel has no authority: the mapping
-/// ε·u_α = −M_y1/(2·I·ω) is singular (MODEL.md section 7).
+/// ε·u_α = −M_y1/(2·I·ω) is singular (docs/model.md section 7).
 pub const MIN_TRANSVERSE_AUTHORITY_RAD_S: f64 = 1e-9;
 
 /// Torque about each channel's axis (N·m): M_x1 (roll) and M_y1 (transverse, in the plane
@@ -84,24 +93,86 @@ impl ThrusterMode {
     }
 }
 
-/// Who commands the jets.
+impl std::fmt::Display for ThrusterMode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Who commands the jets: a law, nobody, or the operator. Spelled as the law's name,
+/// `off` or `manual` (scenarios accept every name but `manual`, which is the console's).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[serde(into = "String", try_from = "String")]
 pub enum ControlMode {
-    /// The Bellman law (20).
-    Bellman,
+    Law(LawKind),
     /// No control: only stuck jets fire.
     Off,
     /// The operator fires pulses by hand.
     Manual,
 }
 
+/// A name that is no control mode.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown control law `{0}`: expected one of {list}", list = ControlMode::names().join(", "))]
+pub struct UnknownMode(pub String);
+
 impl ControlMode {
+    /// The paper's law, the default.
+    pub const BELLMAN: ControlMode = ControlMode::Law(LawKind::Bellman);
+
     pub fn name(self) -> &'static str {
         match self {
-            ControlMode::Bellman => "bellman",
+            ControlMode::Law(kind) => kind.name(),
             ControlMode::Off => "off",
             ControlMode::Manual => "manual",
         }
+    }
+
+    /// Every mode, laws first, in the order the console cycles through them.
+    pub fn all() -> Vec<ControlMode> {
+        let mut modes: Vec<ControlMode> = LawKind::ALL.iter().map(|&k| ControlMode::Law(k)).collect();
+        modes.extend([ControlMode::Off, ControlMode::Manual]);
+        modes
+    }
+
+    pub fn names() -> Vec<&'static str> {
+        Self::all().into_iter().map(Self::name).collect()
+    }
+
+    pub fn from_name(name: &str) -> Result<Self, UnknownMode> {
+        Self::all().into_iter().find(|m| m.name() == name).ok_or_else(|| UnknownMode(name.to_string()))
+    }
+
+    /// The mode after this one in the console's cycle.
+    pub fn next(self) -> ControlMode {
+        let all = Self::all();
+        let i = all.iter().position(|&m| m == self).unwrap_or(0);
+        all[(i + 1) % all.len()]
+    }
+
+    pub fn law(self) -> Option<LawKind> {
+        match self {
+            ControlMode::Law(kind) => Some(kind),
+            _ => None,
+        }
+    }
+}
+
+impl std::fmt::Display for ControlMode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl From<ControlMode> for String {
+    fn from(mode: ControlMode) -> String {
+        mode.name().to_string()
+    }
+}
+
+impl TryFrom<String> for ControlMode {
+    type Error = UnknownMode;
+    fn try_from(name: String) -> Result<Self, UnknownMode> {
+        Self::from_name(&name)
     }
 }

@@ -1,5 +1,5 @@
 //! Pulse-width modulation of one channel per control period, with a minimum on-time and
-//! a remainder that carries sub-minimum demand into the next period (MODEL.md section 7).
+//! a remainder that carries sub-minimum demand into the next period (docs/model.md section 7).
 
 use super::Polarity;
 use crate::integrate::{seconds, ticks};

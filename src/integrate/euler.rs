@@ -1,5 +1,5 @@
 //! Explicit Euler: fixed step on the global grid t = n·h (the paper's eq. (21)), and the
-//! variable step with a step-doubling error estimate (MODEL.md section 8).
+//! variable step with a step-doubling error estimate (docs/model.md section 8).
 
 use super::{Dynamics, OdeState, Step, StepError, Tolerance, next_grid_point, seconds};
 

@@ -1,4 +1,4 @@
-//! Explicit integrators behind one interface (MODEL.md section 8): fixed-step Euler on a
+//! Explicit integrators behind one interface (docs/model.md section 8): fixed-step Euler on a
 //! global grid, variable-step Euler with a step-doubling error estimate, and classical RK4
 //! as a high-accuracy reference. Every step is bounded by a caller's limit so it lands
 //! exactly on the next event; time is integer nanoseconds.

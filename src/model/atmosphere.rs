@@ -1,10 +1,10 @@
-//! Density and temperature of the Martian atmosphere (MODEL.md section 3): a tabulated
+//! Density and temperature of the Martian atmosphere (docs/model.md section 3): a tabulated
 //! profile interpolated in ln ρ, an exponential model, and NASA Glenn's simple model.
 
 use std::sync::Arc;
 
 /// Altitude above which the Glenn model is refused: its temperature reaches 0 K at 112.5 km
-/// and it is far too dense well before (MODEL.md section 3).
+/// and it is far too dense well before (docs/model.md section 3).
 pub const GLENN_CEILING_M: f64 = 40_000.0;
 
 /// One atmosphere model of a scenario.

@@ -1,5 +1,5 @@
-//! Aerodynamic coefficients, the asymmetry amplitudes and phases (MODEL.md section 4) and
-//! the attitude equations (1) of the paper (MODEL.md section 5).
+//! Aerodynamic coefficients, the asymmetry amplitudes and phases (docs/model.md section 4) and
+//! the attitude equations (1) of the paper (docs/model.md section 5).
 
 use super::{Environment, State, Vehicle};
 
@@ -45,7 +45,7 @@ impl AsymmetryAmplitudes {
 }
 
 impl Aero {
-    /// The amplitudes and phases of MODEL.md section 4; a zero amplitude gets phase 0.
+    /// The amplitudes and phases of docs/model.md section 4; a zero amplitude gets phase 0.
     pub fn amplitudes(&self) -> AsymmetryAmplitudes {
         let m1 = (-self.my0_shape + self.cx1 * self.dz) / self.mz1;
         let m2 = (-self.mz0_shape - self.cx1 * self.dy) / self.mz1;

@@ -1,15 +1,37 @@
-//! The physics of MODEL.md sections 1–5: state, atmosphere, trajectory, asymmetry and the
-//! attitude equations, as pure functions of state and parameters (no clock, no I/O).
+//! The physics of docs/model.md sections 1–5 and 13: state, atmosphere, trajectory, asymmetry, the
+//! paper's attitude equations and the rigid-body model, as pure functions (no clock, no I/O).
 
 pub mod atmosphere;
 pub mod attitude;
+pub mod rigid_body;
 pub mod state;
 pub mod trajectory;
 
 pub use atmosphere::{Atmosphere, AtmosphereTable, TableError};
 pub use attitude::{Aero, AsymmetryAmplitudes, ControlRates};
+pub use rigid_body::{RigidBody, RigidState};
 pub use state::State;
 pub use trajectory::{Planet, Vehicle};
+
+/// Which attitude equations a run integrates (`attitude.model`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AttitudeModel {
+    /// The paper's slow-variable system (α, ω_x, θ) of docs/model.md section 5.
+    #[default]
+    Paper,
+    /// The full rigid-body attitude of docs/model.md section 13.
+    RigidBody,
+}
+
+impl AttitudeModel {
+    pub fn name(self) -> &'static str {
+        match self {
+            AttitudeModel::Paper => "paper",
+            AttitudeModel::RigidBody => "rigid_body",
+        }
+    }
+}
 
 /// Standard gravity used to turn specific impulse into propellant flow and deceleration
 /// into Earth g (m/s²).
@@ -23,9 +45,9 @@ pub struct Model {
     pub vehicle: Vehicle,
     pub aero: Aero,
     pub atmosphere: Atmosphere,
-    /// The small parameter ε that scales asymmetry and control (MODEL.md section 5).
+    /// The small parameter ε that scales asymmetry and control (docs/model.md section 5).
     pub epsilon: f64,
-    /// m̄_A, θ1, m̄_xA, θ2 of MODEL.md section 4: constants of a scenario.
+    /// m̄_A, θ1, m̄_xA, θ2 of docs/model.md section 4: constants of a scenario.
     pub amplitudes: AsymmetryAmplitudes,
     /// Products of the constants above that every right-hand-side call needs.
     constants: Constants,
@@ -54,7 +76,7 @@ pub struct Environment {
     pub inverse_distance_per_m: f64,
     /// Aerodynamic deceleration q·S·C_x1/m (m/s²).
     pub drag_accel_m_s2: f64,
-    /// Precession frequency ω at ω_x = 0 (rad/s), MODEL.md section 4.
+    /// Precession frequency ω at ω_x = 0 (rad/s), docs/model.md section 4.
     pub precession_rad_s: f64,
     /// k_α(t) = 0.5·m̄_A·ω.
     pub k_alpha: f64,
@@ -100,7 +122,7 @@ impl Model {
         }
     }
 
-    /// dx/dt at `x` with the control's contribution `control` (MODEL.md sections 2 and 5).
+    /// dx/dt at `x` with the control's contribution `control` (docs/model.md sections 2 and 5).
     #[inline(always)]
     pub fn rates(&self, x: &State, env: &Environment, control: ControlRates) -> State {
         let (dv, dgamma, dh) = trajectory::rates(x, env);
@@ -121,7 +143,7 @@ impl Model {
         (1.0 - self.constants.inertia_ratio) * x.roll_rate_rad_s
     }
 
-    /// Mach number at `x`: speed of sound sqrt(1.29·191.8·T) (MODEL.md section 10).
+    /// Mach number at `x`: speed of sound sqrt(1.29·191.8·T) (docs/model.md section 10).
     pub fn mach(&self, x: &State) -> f64 {
         let temperature_k = self.atmosphere.temperature_k(x.altitude_m);
         x.velocity_m_s / (1.29 * 191.8 * temperature_k).sqrt()

@@ -1,4 +1,4 @@
-//! The integrated state vector of MODEL.md section 1.
+//! The integrated state vector of docs/model.md section 1.
 
 /// Position and attitude state. Propellant is not integrated: it follows exactly from the
 /// jets' on-times (see `control::jets`).

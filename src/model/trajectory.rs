@@ -1,5 +1,5 @@
 //! Planar ballistic entry of the centre of mass over a spherical, non-rotating Mars
-//! (MODEL.md section 2), and the vehicle's mass properties.
+//! (docs/model.md section 2), and the vehicle's mass properties.
 
 use super::{Environment, State};
 

@@ -3,12 +3,17 @@
 //! over so it can flush; a recorder's I/O error is reported once, at the end.
 
 pub mod csv;
+pub mod fields;
 pub mod memory;
 #[cfg(feature = "rerun")]
 pub mod rerun;
+#[cfg(feature = "rerun")]
+pub mod rrd_file;
+pub mod table;
 
 pub use self::csv::CsvRecorder;
 pub use memory::MemoryRecorder;
+pub use table::CsvTable;
 
 use crate::sim::{Observer, Summary};
 
@@ -20,6 +25,12 @@ pub trait Recorder: Observer {
 
     /// Writes what is buffered and closes the output; called once, after the run.
     fn finish(&mut self, summary: &Summary) -> std::io::Result<()>;
+
+    /// The output's first write error so far, naming the file and the OS error: the
+    /// flight driver polls it and stops the flight (a full disk must not go unnoticed).
+    fn error(&self) -> Option<String> {
+        None
+    }
 }
 
 /// Creates `path` (and its folder) for buffered writing.

@@ -13,7 +13,8 @@ use rerun::blueprint::{
 };
 use rerun::{RecordingStream, RecordingStreamBuilder, TimeColumn};
 
-use super::Recorder;
+use super::rrd_file::{RrdFileSink, SinkHealth};
+use super::{Recorder, fields};
 use crate::control::JetId;
 use crate::integrate::seconds;
 use crate::scenario::Scenario;
@@ -29,6 +30,9 @@ pub const STEP_TIMELINE: &str = "step";
 const BATCH_SAMPLES: usize = 2048;
 /// How long the end of a run waits for a live viewer to take the data.
 const VIEWER_FLUSH_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(10);
+/// Wall time between two flushes of the buffered series to the file: a run killed hard
+/// loses at most this much.
+const FLUSH_EVERY: std::time::Duration = std::time::Duration::from_secs(1);
 
 /// Where a recording goes.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -37,6 +41,9 @@ pub struct RerunTarget {
     pub path: Option<PathBuf>,
     /// A running viewer (`rerun+http://…/proxy`).
     pub connect_url: Option<String>,
+    /// Create the file only if it does not exist yet (default names: two runs started in
+    /// the same second must not write one file); otherwise an existing file is replaced.
+    pub exclusive: bool,
 }
 
 /// Why a recording could not start or finish.
@@ -46,6 +53,8 @@ pub enum RerunError {
     Folder { path: PathBuf, source: std::io::Error },
     #[error("cannot write the recording {}: {message}", path.display())]
     File { path: PathBuf, message: String },
+    #[error("the recording {} exists already", path.display())]
+    Exists { path: PathBuf },
     #[error(
         "`{url}` is not a viewer address (expected HOST:PORT or rerun+http://HOST:PORT/proxy): {message}"
     )]
@@ -84,37 +93,9 @@ pub fn connect_url(address: Option<&str>) -> String {
 /// A time series entity and its buffered values.
 struct Series {
     path: &'static str,
+    read: fields::Read,
     values: Vec<f64>,
 }
-
-/// What one sample contributes to a series.
-type Extract = fn(&Sample) -> f64;
-
-/// Every time series: (entity path, display name, what to log).
-const SERIES: [(&str, &str, Extract); 20] = [
-    ("/trajectory/altitude_m", "altitude (m)", |s| s.state.altitude_m),
-    ("/trajectory/velocity_m_s", "speed (m/s)", |s| s.state.velocity_m_s),
-    ("/trajectory/flight_path_angle_rad", "flight-path angle (rad)", |s| s.state.flight_path_rad),
-    ("/trajectory/dynamic_pressure_pa", "dynamic pressure (Pa)", |s| s.env.dynamic_pressure_pa),
-    ("/trajectory/mach", "Mach", |s| s.mach),
-    ("/attitude/alpha_rad", "alpha (rad)", |s| s.state.alpha_rad),
-    ("/attitude/alpha_avg_rad", "alpha, averaged prediction (rad)", |s| s.alpha_avg_rad),
-    ("/attitude/omega_x_rad_s", "omega_x (rad/s)", |s| s.state.roll_rate_rad_s),
-    ("/attitude/omega_x_avg_rad_s", "omega_x, averaged prediction (rad/s)", |s| s.omega_x_avg_rad_s),
-    ("/attitude/theta_rad", "theta (rad)", |s| s.state.phase_rad),
-    ("/validity/k_alpha", "k_alpha", |s| s.env.k_alpha),
-    ("/validity/k_alpha_bound", "k_alpha bound", |s| s.k_alpha_bound),
-    ("/validity/k_omega", "k_omega", |s| s.env.k_omega),
-    ("/validity/phase_rate_rad_s", "|phase rate| (rad/s)", |s| s.phase_rate_rad_s.abs()),
-    ("/validity/decay_limit_rad_s", "eps*K (rad/s)", |s| s.decay_limit_rad_s),
-    ("/control/torque/roll_cmd_n_m", "roll torque commanded (N*m)", |s| s.commanded.roll_n_m),
-    ("/control/torque/roll_n_m", "roll torque applied (N*m)", |s| s.applied.roll_n_m),
-    ("/control/torque/transverse_cmd_n_m", "transverse torque commanded (N*m)", |s| {
-        s.commanded.transverse_n_m
-    }),
-    ("/control/torque/transverse_n_m", "transverse torque applied (N*m)", |s| s.applied.transverse_n_m),
-    ("/control/propellant_kg", "propellant used (kg)", |s| s.propellant_kg),
-];
 
 /// A jet's entity name: `+`/`-` would need escaping in entity paths.
 pub fn jet_entity(jet: JetId) -> &'static str {
@@ -147,6 +128,9 @@ pub struct RerunRecorder {
     jets: [JetBuffer; 4],
     plume_length_m: [f32; 4],
     error: Option<String>,
+    /// The file sink's first write error.
+    file_health: Option<SinkHealth>,
+    last_flush: std::time::Instant,
     /// Streaming to a viewer (flushes must not wait for ever).
     live: bool,
     /// Where the file goes, for messages.
@@ -162,13 +146,12 @@ impl RerunRecorder {
         {
             return Err(RerunError::Disabled(value));
         }
-        let rec = open_stream(target)?;
+        let (rec, file_health) = open_stream(target)?;
         rec.set_log_time_enabled(false);
         let mut recorder = Self {
             rec: Some(rec),
-            series: SERIES
-                .iter()
-                .map(|(path, _, _)| Series { path, values: Vec::with_capacity(BATCH_SAMPLES) })
+            series: fields::series_for(scenario.attitude.model)
+                .map(|(path, _, read)| Series { path, read, values: Vec::with_capacity(BATCH_SAMPLES) })
                 .collect(),
             sample_ns: Vec::with_capacity(BATCH_SAMPLES),
             sample_steps: Vec::with_capacity(BATCH_SAMPLES),
@@ -177,11 +160,26 @@ impl RerunRecorder {
             jets: Default::default(),
             plume_length_m: JetId::ALL.map(|jet| plume_length_m(scenario.thrusters.thrust_n(jet))),
             error: None,
+            file_health,
+            last_flush: std::time::Instant::now(),
             live: target.connect_url.is_some(),
             path: target.path.clone(),
         };
         recorder.log_static(scenario).map_err(|e| RerunError::Sdk(e.to_string()))?;
         Ok(recorder)
+    }
+
+    /// Sends what is buffered and has the SDK write it out (every second of wall time).
+    fn flush_to_file(&mut self) {
+        self.last_flush = std::time::Instant::now();
+        self.flush_columns();
+        if self.live {
+            return;
+        }
+        if let Some(rec) = self.stream() {
+            let flushed = rec.flush_blocking();
+            self.keep_error(flushed);
+        }
     }
 
     fn stream(&self) -> Option<&RecordingStream> {
@@ -198,7 +196,7 @@ impl RerunRecorder {
         let Some(rec) = self.stream() else { return Ok(()) };
         default_blueprint().send(rec, BlueprintActivation { make_active: true, make_default: true })?;
         rec.log_static("/scenario", &rerun::TextDocument::from_markdown(scenario_markdown(scenario)))?;
-        for (path, name, _) in SERIES {
+        for (path, name, _) in fields::series_for(scenario.attitude.model) {
             rec.log_static(path, &rerun::SeriesLines::new().with_names([name]))?;
         }
         for jet in JetId::ALL {
@@ -317,11 +315,8 @@ impl RerunRecorder {
     }
 }
 
-fn open_stream(target: &RerunTarget) -> Result<RecordingStream, RerunError> {
+fn open_stream(target: &RerunTarget) -> Result<(RecordingStream, Option<SinkHealth>), RerunError> {
     let builder = RecordingStreamBuilder::new(APPLICATION_ID);
-    if let Some(path) = &target.path {
-        create_folder(path)?;
-    }
     let grpc = |url: &str| -> Result<rerun::sink::GrpcSink, RerunError> {
         let uri = url.parse().map_err(|e: rerun::external::re_uri::Error| RerunError::Address {
             url: url.to_string(),
@@ -329,20 +324,45 @@ fn open_stream(target: &RerunTarget) -> Result<RecordingStream, RerunError> {
         })?;
         Ok(rerun::sink::GrpcSink::new(uri))
     };
-    let file = |path: &Path| -> Result<rerun::sink::FileSink, RerunError> {
-        rerun::sink::FileSink::new(path)
-            .map_err(|e| RerunError::File { path: path.to_path_buf(), message: e.to_string() })
-    };
     if let Some(url) = &target.connect_url {
         check_viewer(url)?;
     }
-    let stream = match (&target.path, &target.connect_url) {
-        (Some(path), Some(url)) => builder.set_sinks((grpc(url)?, file(path)?)),
-        (None, Some(url)) => builder.set_sinks((grpc(url)?,)),
-        (Some(path), None) => builder.set_sinks((file(path)?,)),
-        (None, None) => builder.buffered(),
+    let file = match &target.path {
+        Some(path) => Some(file_sink(path, target.exclusive)?),
+        None => None,
     };
-    stream.map_err(|e| RerunError::Sdk(e.to_string()))
+    let health = file.as_ref().map(RrdFileSink::health);
+    let mut sinks: Vec<Box<dyn rerun::sink::LogSink>> = Vec::new();
+    if let Some(url) = &target.connect_url {
+        sinks.push(Box::new(grpc(url)?));
+    }
+    if let Some(file) = file {
+        sinks.push(Box::new(file));
+    }
+    let stream = builder.buffered().map_err(|e| RerunError::Sdk(e.to_string()))?;
+    match sinks.len() {
+        0 => {}
+        1 => stream.set_sink(sinks.remove(0)),
+        _ => stream.set_sink(Box::new(rerun::sink::MultiSink::new(sinks))),
+    }
+    Ok((stream, health))
+}
+
+/// Creates the recording file (and its folder) with the stream header written.
+fn file_sink(path: &Path, exclusive: bool) -> Result<RrdFileSink, RerunError> {
+    create_folder(path)?;
+    let mut options = std::fs::OpenOptions::new();
+    options.write(true);
+    if exclusive {
+        options.create_new(true);
+    } else {
+        options.create(true).truncate(true);
+    }
+    let file = options.open(path).map_err(|e| match e.kind() {
+        std::io::ErrorKind::AlreadyExists => RerunError::Exists { path: path.to_path_buf() },
+        _ => RerunError::File { path: path.to_path_buf(), message: e.to_string() },
+    })?;
+    RrdFileSink::new(file, path).map_err(|e| RerunError::File { path: path.to_path_buf(), message: e.0 })
 }
 
 fn create_folder(path: &Path) -> Result<(), RerunError> {
@@ -449,10 +469,7 @@ fn scenario_markdown(scenario: &Scenario) -> String {
 
 fn summary_markdown(summary: &Summary) -> String {
     let json = serde_json::to_string_pretty(summary).unwrap_or_default();
-    format!(
-        "# Summary\n\n```text\n{}```\n\n```json\n{json}\n```\n",
-        crate::run::report::summary_text(summary)
-    )
+    format!("# Summary\n\n```text\n{summary}```\n\n```json\n{json}\n```\n")
 }
 
 /// A cone along the body x axis: the base (heat shield) at x = 0 facing the flow, the apex
@@ -527,18 +544,30 @@ fn to_rerun(q: UnitQuaternion<f64>) -> rerun::Quaternion {
 
 impl Observer for RerunRecorder {
     fn sample(&mut self, sample: &Sample) {
-        for ((_, _, extract), series) in SERIES.iter().zip(&mut self.series) {
-            series.values.push(extract(sample));
+        for series in &mut self.series {
+            // A value that does not exist (n/a) is a NaN: the viewer draws a gap.
+            series.values.push((series.read)(sample).unwrap_or(f64::NAN));
         }
         self.sample_ns.push(sample.t_ns);
         self.sample_steps.push(sample.step as i64);
         let x = &sample.state;
-        self.attitude.push(to_rerun(attitude_quaternion(x.flight_path_rad, x.alpha_rad, x.phase_rad)));
+        // The rigid body's real orientation (its coning); the paper model's α and θ otherwise.
+        let attitude = match &sample.body {
+            Some(body) => {
+                let [w, i, j, k] = body.local_attitude;
+                UnitQuaternion::new_normalize(nalgebra::Quaternion::new(w, i, j, k))
+            }
+            None => attitude_quaternion(x.flight_path_rad, x.alpha_rad, x.phase_rad),
+        };
+        self.attitude.push(to_rerun(attitude));
         // The velocity as a 3 m arrow along the flight path.
         let (sin_gamma, cos_gamma) = x.flight_path_rad.sin_cos();
         self.velocity.push([3.0 * cos_gamma as f32, 0.0, 3.0 * sin_gamma as f32]);
         if self.sample_ns.len() >= BATCH_SAMPLES {
             self.flush_columns();
+        }
+        if self.last_flush.elapsed() >= FLUSH_EVERY {
+            self.flush_to_file();
         }
     }
 
@@ -570,6 +599,11 @@ impl Observer for RerunRecorder {
 }
 
 impl Recorder for RerunRecorder {
+    fn error(&self) -> Option<String> {
+        let file = self.file_health.as_ref().and_then(SinkHealth::error);
+        file.or_else(|| self.error.clone())
+    }
+
     /// A static text document at `/<name>` (the journal goes to `/journal`).
     fn attach_document(&mut self, name: &str, text: &str) {
         let Some(rec) = self.stream() else { return };
@@ -591,7 +625,8 @@ impl Recorder for RerunRecorder {
             // Dropping the last handle writes the file's footer (its index).
             drop(rec);
         }
-        match self.error.take() {
+        let file_error = self.file_health.as_ref().and_then(SinkHealth::error);
+        match file_error.or_else(|| self.error.take()) {
             Some(message) => Err(std::io::Error::other(format!("recording: {message}"))),
             None => Ok(()),
         }

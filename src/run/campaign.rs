@@ -6,65 +6,21 @@
 //! of the indices, so shards' CSVs concatenate into the whole campaign.
 
 use std::fmt::Write as _;
-use std::io::Write as _;
 use std::path::Path;
 
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
-use super::{Failure, Outcome, interrupt, say};
-use crate::analysis::stats::{Z_95, percentile, wilson_interval};
+use super::campaign_report::{self, CampaignId, InvalidDraw, Limits, RowOutcome, RunRow};
 use crate::control::{JetFault, JetId};
-use crate::integrate::ticks;
-use crate::record::{Recorder, shortest};
+use crate::record::{CsvTable, Recorder, shortest};
 use crate::scenario::Scenario;
-use crate::scenario::dispersion::{Dispersions, Draw};
-use crate::sim::{Observer, Sim, Summary};
-
-/// `--shard I/N`: the I-th (1-based) of N contiguous blocks of run indices.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Shard {
-    pub index: u64,
-    pub count: u64,
-}
-
-impl std::str::FromStr for Shard {
-    type Err = String;
-    fn from_str(text: &str) -> Result<Self, String> {
-        let (i, n) = text.split_once('/').ok_or_else(|| format!("`{text}`: expected I/N, e.g. 2/8"))?;
-        let parse = |s: &str| {
-            s.trim().parse::<u64>().map_err(|_| format!("`{text}`: expected I/N with whole numbers"))
-        };
-        let shard = Shard { index: parse(i)?, count: parse(n)? };
-        if shard.count == 0 || shard.index == 0 || shard.index > shard.count {
-            return Err(format!("`{text}`: need 1 <= I <= N"));
-        }
-        Ok(shard)
-    }
-}
-
-impl Shard {
-    /// The run indices of this shard out of `runs`.
-    pub fn range(&self, runs: u64) -> std::ops::Range<u64> {
-        let bound = |k: u64| ((k as u128 * runs as u128) / self.count as u128) as u64;
-        bound(self.index - 1)..bound(self.index)
-    }
-}
-
-/// What a campaign asks for.
-#[derive(Clone, Debug)]
-pub struct Campaign {
-    pub runs: u64,
-    pub seed: u64,
-    pub jobs: Option<usize>,
-    pub shard: Option<Shard>,
-    pub csv: Option<std::path::PathBuf>,
-    pub record_worst: usize,
-    /// Exit 1 when the pass rate (%) is below this.
-    pub min_pass_rate: Option<f64>,
-    pub quiet: bool,
-}
+use crate::scenario::dispersion::{DispersionError, Dispersions, Draw};
+use crate::session::options::CampaignOptions;
+use crate::session::outputs::{RECORDINGS_FOLDER, default_recording_path};
+use crate::session::{Failure, Finished, Flight, Interrupt, Outcome, interrupt, print, say};
+use crate::sim::{RunEnd, Summary};
 
 /// One run of a campaign.
 #[derive(Clone, Debug)]
@@ -80,17 +36,38 @@ impl RunResult {
         self.summary.as_ref().is_some_and(|s| s.criteria_met)
     }
 
-    /// How far past the criteria the run ended: the larger of |α|/α_max and |ω_x|/ω_max
-    /// (infinite for a run that failed or did not reach the parachute).
-    pub fn badness(&self, scenario: &Scenario) -> f64 {
-        let Some(s) = &self.summary else { return f64::INFINITY };
-        if s.end_reason != "parachute" {
-            return f64::INFINITY;
+    /// The run as the campaign's summary keeps it.
+    pub fn row(&self) -> RunRow {
+        let outcome = match (&self.summary, &self.error) {
+            (Some(s), _) => Ok(RowOutcome {
+                end_reason: s.end_reason,
+                criteria_met: s.criteria_met,
+                end_time_s: s.end_time_s,
+                alpha_end_rad: s.alpha_end_rad,
+                omega_x_end_rad_s: s.omega_x_end_rad_s,
+                alpha_settle_s: s.alpha_settle_s,
+                omega_x_settle_s: s.omega_x_settle_s,
+                alpha_first_below_s: s.alpha_first_below_s,
+                propellant_kg: s.propellant_kg,
+            }),
+            (None, error) => Err(InvalidDraw(error.clone().unwrap_or_default())),
+        };
+        RunRow {
+            run_index: self.draw.run_index,
+            run_seed: self.draw.seed,
+            failures: self.draw.failures.clone(),
+            outcome,
         }
-        let c = &scenario.criteria;
-        let ratio = |value: f64, limit: f64| if limit > 0.0 { value.abs() / limit } else { value.abs() };
-        ratio(s.alpha_end_rad, c.alpha_max_rad).max(ratio(s.omega_x_end_rad_s, c.omega_x_max_rad_s))
     }
+}
+
+/// Why a campaign run has no valid scenario.
+#[derive(Debug, thiserror::Error)]
+pub enum CaseError {
+    #[error(transparent)]
+    Draw(#[from] DispersionError),
+    #[error(transparent)]
+    Scenario(#[from] crate::scenario::ScenarioError),
 }
 
 /// The scenario of run `index` (what `descent sim --run-index K --seed S` flies).
@@ -99,30 +76,26 @@ pub fn run_scenario(
     dispersions: &Dispersions,
     seed: u64,
     index: u64,
-) -> Result<(Draw, Scenario), String> {
+) -> Result<(Draw, Scenario), CaseError> {
     let draw = dispersions.draw(seed, index)?;
-    let scenario = draw.apply(base).map_err(|e| e.to_string())?;
+    let scenario = draw.apply(base)?;
     Ok((draw, scenario))
 }
 
-/// Flies one run to its end (or until an interrupt), headless and unrecorded unless an
-/// observer is given.
-pub fn fly(scenario: Scenario, observer: &mut dyn Observer) -> Summary {
-    let mut sim = Sim::new(scenario);
-    let chunk_ns = ticks(1.0);
-    while sim.is_running() {
-        let target = sim.t_ns().saturating_add(chunk_ns);
-        sim.advance_to(target, observer);
-        if interrupt::requested() {
-            sim.interrupt(observer);
-        }
-    }
-    sim.summary()
+/// Flies one run to its end (or until an interrupt), headless, writing to `recorders`.
+pub fn fly(scenario: Scenario, recorders: Vec<Box<dyn Recorder>>, interrupt: &Interrupt) -> Finished {
+    let mut flight = Flight::new(scenario, (), recorders);
+    // No journal is replayed, so advancing cannot fail.
+    let _no_journal = flight.run_to_end(interrupt);
+    flight.finish()
 }
 
 fn run_one(base: &Scenario, dispersions: &Dispersions, seed: u64, index: u64) -> RunResult {
     match run_scenario(base, dispersions, seed, index) {
-        Ok((draw, scenario)) => RunResult { draw, summary: Some(fly(scenario, &mut ())), error: None },
+        Ok((draw, scenario)) => {
+            let summary = fly(scenario, Vec::new(), &Interrupt::signals()).summary;
+            RunResult { draw, summary: Some(summary), error: None }
+        }
         Err(error) => {
             let draw = dispersions.draw(seed, index).unwrap_or(Draw {
                 run_index: index,
@@ -130,27 +103,31 @@ fn run_one(base: &Scenario, dispersions: &Dispersions, seed: u64, index: u64) ->
                 values: Vec::new(),
                 failures: Vec::new(),
             });
-            RunResult { draw, summary: None, error: Some(error) }
+            RunResult { draw, summary: None, error: Some(error.to_string()) }
         }
     }
 }
 
-pub fn run(base: Scenario, campaign: &Campaign) -> Result<Outcome, Failure> {
+pub fn run(base: Scenario, campaign: &CampaignOptions) -> Result<Outcome, Failure> {
     let dispersions = Dispersions::parse(&base).map_err(Failure::setup)?;
     if dispersions.is_empty() && !campaign.quiet {
         say(&format!("{} has no [dispersions]: every run is the nominal flight", base.name));
     }
+    crate::session::options::check_pass_rate(campaign.min_pass_rate).map_err(Failure::setup)?;
     if campaign.runs == 0 {
         return Err(Failure::setup(anyhow::anyhow!("--runs must be at least 1")));
     }
     let range = campaign.shard.map_or(0..campaign.runs, |s| s.range(campaign.runs));
     let mut csv = match &campaign.csv {
-        Some(path) => Some(CsvOut::create(path, &dispersions).map_err(Failure::setup)?),
+        Some(path) => {
+            let id = campaign_id(&base, &dispersions, campaign);
+            Some(CsvOut::create(path, &dispersions, &id).map_err(Failure::setup)?)
+        }
         None => None,
     };
     interrupt::install();
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(campaign.jobs.unwrap_or(0))
+        .num_threads(crate::session::options::worker_threads(campaign.jobs).map_err(Failure::setup)?)
         .build()
         .map_err(|e| Failure::setup(anyhow::anyhow!("cannot start the worker threads: {e}")))?;
     let progress = progress_bar(range.end - range.start, campaign.quiet);
@@ -164,7 +141,8 @@ pub fn run(base: Scenario, campaign: &Campaign) -> Result<Outcome, Failure> {
                     return None;
                 }
                 let result = run_one(&base, &dispersions, campaign.seed, index);
-                let interrupted = result.summary.as_ref().is_some_and(|s| s.end_reason == "interrupted");
+                let interrupted =
+                    result.summary.as_ref().is_some_and(|s| s.end_reason == RunEnd::Interrupted);
                 progress.inc(1);
                 (!interrupted).then_some(result)
             })
@@ -176,14 +154,13 @@ pub fn run(base: Scenario, campaign: &Campaign) -> Result<Outcome, Failure> {
 
     if let Some(csv) = &mut csv {
         for result in &results {
-            csv.row(result).map_err(Failure::running)?;
+            csv.row(result);
         }
         csv.finish().map_err(Failure::running)?;
     }
     let jobs = pool.current_num_threads();
     if !campaign.quiet {
-        let planned = range.end - range.start;
-        super::print(&report(&base, &dispersions, campaign, &results, planned, jobs, elapsed_s))?;
+        print(&report(&base, &dispersions, campaign, &results, jobs, elapsed_s))?;
     }
     if campaign.record_worst > 0 && !interrupted {
         record_worst(&base, &dispersions, campaign, &results)?;
@@ -215,127 +192,75 @@ fn progress_bar(runs: u64, quiet: bool) -> ProgressBar {
     bar
 }
 
-/// The campaign's summary table.
+/// The campaign's summary table: what `descent summarize` prints, with the jobs line.
 pub fn report(
     base: &Scenario,
     dispersions: &Dispersions,
-    campaign: &Campaign,
+    campaign: &CampaignOptions,
     results: &[RunResult],
-    planned: u64,
     jobs: usize,
     elapsed_s: f64,
 ) -> String {
-    let mut out = String::new();
-    let n = results.len() as u64;
+    let id = campaign_id(base, dispersions, campaign);
+    let rows: Vec<RunRow> = results.iter().map(RunResult::row).collect();
+    let n = rows.len();
     let shard = campaign.shard.map_or(String::new(), |s| format!(", shard {}/{}", s.index, s.count));
-    let _ = writeln!(
-        out,
-        "campaign {}: {n} of {planned} runs (seed {}{shard}), {} dispersed keys, {} jets with failure chances",
-        base.name,
-        campaign.seed,
-        dispersions.keys.len(),
-        dispersions.jets.len()
-    );
+    let planned = campaign.shard.map_or(campaign.runs, |s| {
+        let range = s.range(campaign.runs);
+        range.end - range.start
+    });
+    let mut out = campaign_report::header(&CampaignId { planned_runs: planned, ..id.clone() }, n, &shard);
     let _ =
         writeln!(out, "  {jobs} jobs, {elapsed_s:.2} s wall, {:.1} runs/s", n as f64 / elapsed_s.max(1e-9));
-    let passed = results.iter().filter(|r| r.passed()).count() as u64;
-    let (lo, hi) = wilson_interval(passed, n, Z_95);
-    let rate = if n > 0 { 100.0 * passed as f64 / n as f64 } else { 0.0 };
-    let _ = writeln!(
-        out,
-        "  pass rate {rate:.1} % ({passed} of {n}), 95 % Wilson interval [{:.1} %, {:.1} %]",
-        100.0 * lo,
-        100.0 * hi
-    );
-    let mut reasons = std::collections::BTreeMap::<String, u64>::new();
-    for r in results {
-        let reason = r.summary.as_ref().map_or("invalid draw".to_string(), |s| s.end_reason.clone());
-        *reasons.entry(reason).or_default() += 1;
-    }
-    let reasons: Vec<String> = reasons.iter().map(|(k, v)| format!("{k} {v}")).collect();
-    let _ = writeln!(out, "  end reasons: {}", reasons.join(", "));
-    let _ = writeln!(out, "  {:<26} {:>11} {:>11} {:>11} {:>11}  of", "", "p5", "p50", "p95", "max");
-    let column = |name: &str, pick: &dyn Fn(&Summary) -> Option<f64>| -> String {
-        let mut values: Vec<f64> = results.iter().filter_map(|r| r.summary.as_ref().and_then(pick)).collect();
-        values.sort_by(f64::total_cmp);
-        let p = |q: f64| percentile(&values, q).map_or("-".to_string(), |v| format!("{v:.4e}"));
-        let max = values.last().map_or("-".to_string(), |v| format!("{v:.4e}"));
-        format!("  {name:<26} {:>11} {:>11} {:>11} {max:>11}  {}\n", p(0.05), p(0.5), p(0.95), values.len())
-    };
-    let at_deploy = |s: &Summary| s.end_reason == "parachute";
-    out += &column("|alpha| at deploy (rad)", &|s| at_deploy(s).then_some(s.alpha_end_rad.abs()));
-    out += &column("|omega_x| at deploy (rad/s)", &|s| at_deploy(s).then_some(s.omega_x_end_rad_s.abs()));
-    out += &column("alpha settle time (s)", &|s| s.alpha_settle_s);
-    out += &column("omega_x settle time (s)", &|s| s.omega_x_settle_s);
-    out += &column("alpha first below (s)", &|s| s.alpha_first_below_s);
-    out += &column("propellant (kg)", &|s| Some(s.propellant_kg));
-    let mut worst: Vec<&RunResult> = results.iter().collect();
-    worst.sort_by(|a, b| {
-        b.badness(base).total_cmp(&a.badness(base)).then(a.draw.run_index.cmp(&b.draw.run_index))
-    });
-    let _ = writeln!(out, "  worst runs (largest of |alpha|/alpha_max, |omega_x|/omega_max at the end):");
-    for r in worst.iter().take(5) {
-        let what = match (&r.summary, &r.error) {
-            (Some(s), _) => format!(
-                "{} at {:.1} s, |alpha| {:.4}, |omega_x| {:.4}, {}",
-                s.end_reason,
-                s.end_time_s,
-                s.alpha_end_rad.abs(),
-                s.omega_x_end_rad_s.abs(),
-                if s.criteria_met { "met" } else { "NOT met" }
-            ),
-            (None, Some(e)) => format!("invalid draw: {e}"),
-            (None, None) => String::new(),
-        };
-        let failures: Vec<String> = r
-            .draw
-            .failures
-            .iter()
-            .map(|(jet, fault, at)| format!("{jet} {} at {at:.1} s", fault.name()))
-            .collect();
-        let failures =
-            if failures.is_empty() { String::new() } else { format!(" [{}]", failures.join(", ")) };
-        let _ = writeln!(
-            out,
-            "    run {:>6} (run seed {:#018x}): {what}{failures}",
-            r.draw.run_index, r.draw.seed
-        );
-    }
-    if let Some(first) = worst.first() {
-        let _ = writeln!(
-            out,
-            "  reproduce a run alone: descent sim {} --seed {} --run-index {}",
-            scenario_argument(base),
-            campaign.seed,
-            first.draw.run_index
-        );
-    }
-    out
+    out + &campaign_report::body(&id, &rows)
 }
 
+/// What names this campaign in its summaries and in every CSV row.
+fn campaign_id(base: &Scenario, dispersions: &Dispersions, campaign: &CampaignOptions) -> CampaignId {
+    CampaignId {
+        name: base.name.clone(),
+        argument: scenario_argument(base),
+        seed: campaign.seed,
+        planned_runs: campaign.runs,
+        dispersed_keys: dispersions.keys.len(),
+        jets_with_failures: dispersions.jets.len(),
+        limits: Limits {
+            alpha_max_rad: base.criteria.alpha_max_rad,
+            omega_x_max_rad_s: base.criteria.omega_x_max_rad_s,
+        },
+    }
+}
+
+/// The scenario as `descent sim` takes it: the argument and its `--set`s.
 fn scenario_argument(base: &Scenario) -> String {
-    match &base.source.origin {
+    let mut argument = match &base.source.origin {
         crate::scenario::Origin::Builtin(name) => name.to_string(),
         crate::scenario::Origin::File(path) => path.display().to_string(),
+    };
+    for o in &base.overrides {
+        argument += &format!(" --set {}", o.text);
     }
+    argument
 }
 
 /// Re-flies the worst runs with a recording each (the results are bit-identical).
 fn record_worst(
     base: &Scenario,
     dispersions: &Dispersions,
-    campaign: &Campaign,
+    campaign: &CampaignOptions,
     results: &[RunResult],
 ) -> Result<(), Failure> {
+    let limits = campaign_id(base, dispersions, campaign).limits;
     let mut worst: Vec<&RunResult> = results.iter().filter(|r| r.summary.is_some()).collect();
     worst.sort_by(|a, b| {
-        b.badness(base).total_cmp(&a.badness(base)).then(a.draw.run_index.cmp(&b.draw.run_index))
+        let (a_row, b_row) = (a.row(), b.row());
+        b_row.badness(limits).total_cmp(&a_row.badness(limits)).then(a.draw.run_index.cmp(&b.draw.run_index))
     });
     for r in worst.into_iter().take(campaign.record_worst) {
         let (_, scenario) = run_scenario(base, dispersions, campaign.seed, r.draw.run_index)
             .map_err(|e| Failure::running(anyhow::anyhow!(e)))?;
         let name = format!("{}-run{}", base.name, r.draw.run_index);
-        let path = super::output::default_recording_path(&name, Path::new(super::output::RECORDINGS_FOLDER));
+        let path = default_recording_path(&name, Path::new(RECORDINGS_FOLDER));
         record_one(scenario, &path)?;
         if !campaign.quiet {
             say(&format!("recorded run {} to {}", r.draw.run_index, path.display()));
@@ -347,10 +272,10 @@ fn record_worst(
 #[cfg(feature = "rerun")]
 fn record_one(scenario: Scenario, path: &Path) -> Result<(), Failure> {
     use crate::record::rerun::{RerunRecorder, RerunTarget};
-    let target = RerunTarget { path: Some(path.to_path_buf()), connect_url: None };
-    let mut recorder = RerunRecorder::start(&scenario, &target).map_err(Failure::setup)?;
-    let summary = fly(scenario, &mut recorder);
-    recorder.finish(&summary).map_err(|e| Failure::running(anyhow::Error::new(e)))
+    let target = RerunTarget { path: Some(path.to_path_buf()), connect_url: None, exclusive: false };
+    let recorder = RerunRecorder::start(&scenario, &target).map_err(Failure::setup)?;
+    let finished = fly(scenario, vec![Box::new(recorder)], &Interrupt::never());
+    finished.output_error.map_or(Ok(()), |e| Err(Failure::running(anyhow::Error::new(e))))
 }
 
 #[cfg(not(feature = "rerun"))]
@@ -360,11 +285,18 @@ fn record_one(_scenario: Scenario, _path: &Path) -> Result<(), Failure> {
 
 /// The per-run CSV: index, seed, every dispersed value, the jet failures, the outcomes.
 struct CsvOut {
-    out: std::io::BufWriter<std::fs::File>,
+    table: CsvTable,
+    keys: Vec<String>,
     jets: Vec<JetId>,
+    /// `campaign_scenario`, `campaign_seed`, `campaign_runs`: the same in every row and every
+    /// shard, so shards still concatenate and `descent summarize` can check they belong together.
+    campaign: [String; 3],
 }
 
-const OUTCOMES: [&str; 18] = [
+/// The columns after the outcomes that name the campaign.
+pub const CAMPAIGN_COLUMNS: [&str; 3] = ["campaign_scenario", "campaign_seed", "campaign_runs"];
+
+pub const OUTCOMES: [&str; 18] = [
     "end_reason",
     "criteria_met",
     "end_time_s",
@@ -386,9 +318,7 @@ const OUTCOMES: [&str; 18] = [
 ];
 
 impl CsvOut {
-    fn create(path: &Path, dispersions: &Dispersions) -> anyhow::Result<Self> {
-        let mut out = crate::record::create_file(path)
-            .with_context(|| format!("cannot write CSV to {}", path.display()))?;
+    fn create(path: &Path, dispersions: &Dispersions, id: &CampaignId) -> anyhow::Result<Self> {
         let jets: Vec<JetId> = dispersions.jets.keys().copied().collect();
         let mut header: Vec<String> = vec!["run_index".into(), "run_seed".into()];
         header.extend(dispersions.keys.keys().cloned());
@@ -397,14 +327,21 @@ impl CsvOut {
             header.push(format!("{jet}_failure_at_s"));
         }
         header.extend(OUTCOMES.iter().map(|s| s.to_string()));
-        writeln!(out, "{}", header.join(","))?;
-        Ok(Self { out, jets })
+        header.extend(CAMPAIGN_COLUMNS.iter().map(|s| s.to_string()));
+        let table = CsvTable::create(path, header)
+            .with_context(|| format!("cannot write CSV to {}", path.display()))?;
+        let campaign = [id.argument.clone(), id.seed.to_string(), id.planned_runs.to_string()];
+        Ok(Self { table, keys: dispersions.keys.keys().cloned().collect(), jets, campaign })
     }
 
-    fn row(&mut self, r: &RunResult) -> anyhow::Result<()> {
+    fn row(&mut self, r: &RunResult) {
         let opt = |v: Option<f64>| v.map_or(String::new(), shortest);
         let mut fields: Vec<String> = vec![r.draw.run_index.to_string(), r.draw.seed.to_string()];
-        fields.extend(r.draw.values.iter().map(|(_, v)| shortest(*v)));
+        // One cell per dispersed key, empty where the draw has no value: a row is never
+        // shorter than the header.
+        fields.extend(self.keys.iter().map(|key| {
+            r.draw.values.iter().find(|(k, _)| k == key).map_or(String::new(), |(_, v)| shortest(*v))
+        }));
         for jet in &self.jets {
             match r.draw.failures.iter().find(|(j, _, _)| j == jet) {
                 Some((_, fault, at)) => {
@@ -420,7 +357,7 @@ impl CsvOut {
         }
         match &r.summary {
             Some(s) => fields.extend([
-                s.end_reason.clone(),
+                s.end_reason.to_string(),
                 s.criteria_met.to_string(),
                 shortest(s.end_time_s),
                 shortest(s.end_altitude_m),
@@ -437,63 +374,20 @@ impl CsvOut {
                 shortest(s.propellant_kg),
                 s.pulses.values().sum::<u64>().to_string(),
                 s.steps.to_string(),
-                csv_text(s.error.as_deref().unwrap_or("")),
+                s.error.clone().unwrap_or_default(),
             ]),
             None => {
                 fields.push("invalid_draw".into());
                 fields.push("false".into());
                 fields.extend(std::iter::repeat_n(String::new(), OUTCOMES.len() - 3));
-                fields.push(csv_text(r.error.as_deref().unwrap_or("")));
+                fields.push(r.error.clone().unwrap_or_default());
             }
         }
-        writeln!(self.out, "{}", fields.join(","))?;
-        Ok(())
+        fields.extend(self.campaign.iter().cloned());
+        self.table.row(&fields);
     }
 
     fn finish(&mut self) -> anyhow::Result<()> {
-        self.out.flush().context("writing the CSV")
-    }
-}
-
-/// A CSV field: quoted when it holds a comma, quote or newline.
-fn csv_text(text: &str) -> String {
-    if text.contains([',', '"', '\n']) {
-        format!("\"{}\"", text.replace('"', "\"\""))
-    } else {
-        text.to_string()
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn shards_cover_the_runs_in_contiguous_blocks() {
-        for runs in [0_u64, 1, 7, 10, 1000] {
-            for count in [1_u64, 2, 3, 8] {
-                let mut next = 0;
-                for index in 1..=count {
-                    let range = Shard { index, count }.range(runs);
-                    assert_eq!(range.start, next);
-                    next = range.end;
-                }
-                assert_eq!(next, runs);
-            }
-        }
-    }
-
-    #[test]
-    fn shard_specs_are_checked() {
-        assert_eq!("2/8".parse::<Shard>(), Ok(Shard { index: 2, count: 8 }));
-        for bad in ["0/8", "9/8", "2", "a/b", "1/0"] {
-            assert!(bad.parse::<Shard>().is_err(), "{bad}");
-        }
-    }
-
-    #[test]
-    fn csv_text_quotes_when_needed() {
-        assert_eq!(csv_text("plain"), "plain");
-        assert_eq!(csv_text("a, \"b\""), "\"a, \"\"b\"\"\"");
+        self.table.finish().context("writing the campaign CSV")
     }
 }

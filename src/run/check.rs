@@ -1,18 +1,18 @@
 //! `descent check`: the resolved parameters of a scenario, the derived constants of
-//! MODEL.md sections 4–9 and the Euler stability limits.
+//! docs/model.md sections 4–9 and the Euler stability limits.
 
 use std::fmt::Write;
 
 use crate::analysis;
-use crate::control::BellmanLaw;
+use crate::control::{ControlMode, LawKind};
 use crate::integrate::{Method, seconds};
 use crate::scenario::{EventAction, Scenario};
+use crate::sim::NO_GAINS;
 
 pub fn describe(s: &Scenario) -> String {
     let mut out = String::new();
     let m = &s.model;
     let a = &m.amplitudes;
-    let law = BellmanLaw::from_weights(&s.control.weights);
     let h = seconds(s.integrator.step_ns);
     let eps = m.epsilon;
     let _ = writeln!(out, "scenario {} ({}): OK", s.name, s.source.label());
@@ -22,7 +22,7 @@ pub fn describe(s: &Scenario) -> String {
     for o in &s.overrides {
         let _ = writeln!(out, "  override: {}", o.text);
     }
-    let _ = writeln!(out, "\nasymmetry (MODEL.md section 4)");
+    let _ = writeln!(out, "\nasymmetry (docs/model.md section 4)");
     let _ = writeln!(out, "  m_A   = {:.6}   theta1 = {:+.6} rad", a.m_a, a.theta1_rad);
     let _ = writeln!(out, "  m_xA  = {:.6}   theta2 = {:+.6} rad", a.m_xa, a.theta2_rad);
     let _ = writeln!(out, "  I_x/I = {:.6}   epsilon = {eps}", m.vehicle.inertia_ratio());
@@ -36,24 +36,8 @@ pub fn describe(s: &Scenario) -> String {
         entry_env.k_omega,
         s.k_alpha_bound
     );
-    let _ = writeln!(out, "\ncontrol law (MODEL.md section 6): {}", s.control.mode.name());
-    let _ = writeln!(out, "  K_alpha = sqrt(a_alpha/b_alpha) = {:.6}", law.k_alpha);
-    let _ = writeln!(out, "  K_omega = sqrt(a_omega/b_omega) = {:.6}", law.k_omega);
-    let _ = writeln!(
-        out,
-        "  averaged time constants 1/(eps K): alpha {:.3} s, omega_x {:.3} s",
-        1.0 / (eps * law.k_alpha),
-        1.0 / (eps * law.k_omega)
-    );
-    let _ = writeln!(out, "\ndiscrete averaged solution (MODEL.md section 9), h = {h} s");
-    for (name, gain) in [("alpha", law.k_alpha), ("omega_x", law.k_omega)] {
-        let lambda = analysis::lambda(eps, gain, h);
-        let _ = writeln!(
-            out,
-            "  lambda_{name:<7} = 1 - eps h K = {lambda:.9}   Euler stable for h < 2/(eps K) = {:.4} s",
-            analysis::stability_limit_s(eps, gain)
-        );
-    }
+    describe_rigid_body(&mut out, s, entry_env.precession_rad_s);
+    describe_law(&mut out, s, h);
     let t = &s.thrusters;
     let _ = writeln!(
         out,
@@ -92,9 +76,10 @@ pub fn describe(s: &Scenario) -> String {
     let _ = writeln!(out, "\nintegrator: {method}");
     let _ = writeln!(
         out,
-        "atmosphere: {} (valid {:?} m); end at {} m or {} s; samples every {} s",
+        "atmosphere: {} (valid from {} to {} m); end at {} m or {} s; samples every {} s",
         m.atmosphere.label(),
-        m.atmosphere.valid_range_m(),
+        m.atmosphere.valid_range_m().0,
+        m.atmosphere.valid_range_m().1,
         s.end.parachute_altitude_m,
         seconds(s.end.max_time_ns),
         seconds(s.sample_every_ns)
@@ -136,7 +121,7 @@ pub fn describe(s: &Scenario) -> String {
     }
     if !s.events.is_empty() {
         let _ = writeln!(out, "events:");
-        for e in &s.events {
+        for e in s.events.iter() {
             let what = match &e.action {
                 EventAction::FailOff(j) => format!("{j} fails off"),
                 EventAction::StuckOn(j) => format!("{j} sticks on"),
@@ -149,4 +134,72 @@ pub fn describe(s: &Scenario) -> String {
         }
     }
     out
+}
+
+/// The rigid body's coning modes at entry (docs/model.md section 13); nothing for the paper
+/// model, whose check reads as it always did.
+fn describe_rigid_body(out: &mut String, s: &Scenario, omega_rad_s: f64) {
+    if s.attitude.model != crate::model::AttitudeModel::RigidBody {
+        return;
+    }
+    let half_gyro = 0.5 * s.model.vehicle.inertia_ratio() * s.entry.roll_rate_rad_s;
+    let omega_alpha = half_gyro.hypot(omega_rad_s);
+    let _ = writeln!(
+        out,
+        "\nrigid-body attitude (docs/model.md section 13), transverse gate {} rad",
+        s.attitude.transverse_gate_rad
+    );
+    let _ = writeln!(
+        out,
+        "  at entry: omega_alpha = {omega_alpha:.6} rad/s, lambda+ = {:+.6}, lambda- = {:+.6} rad/s",
+        half_gyro + omega_alpha,
+        half_gyro - omega_alpha
+    );
+    if omega_alpha > 0.0 {
+        let _ = writeln!(
+            out,
+            "  transverse authority against the paper's mapping: omega/omega_alpha = {:.4}",
+            omega_rad_s / omega_alpha
+        );
+    }
+}
+
+/// The law the scenario names, its parameters, and what its gains imply (the averaged time
+/// constants and the discrete averaged solution) when it has gains.
+fn describe_law(out: &mut String, s: &Scenario, h: f64) {
+    let eps = s.model.epsilon;
+    let _ = writeln!(out, "\ncontrol law (docs/model.md sections 6 and 12): {}", s.control.mode.name());
+    let kind = s.control.mode.law().unwrap_or(LawKind::Bellman);
+    if s.control.mode == ControlMode::Off {
+        let _ = writeln!(out, "  off; a control_on event would put the {} law in command", kind.name());
+    }
+    for parameter in kind.parameters() {
+        let value = s.control.law_values.get(parameter.key);
+        let _ = writeln!(out, "  {:<38} = {value}   ({})", parameter.key, parameter.about);
+    }
+    let Some(gains) = kind.build(&s.control.law_values).gains() else {
+        let _ = writeln!(out, "  gains, averaged time constants and discrete averaged solution: {NO_GAINS}");
+        return;
+    };
+    if kind == LawKind::Bellman {
+        let _ = writeln!(out, "  K_alpha = sqrt(a_alpha/b_alpha) = {:.6}", gains.k_alpha);
+        let _ = writeln!(out, "  K_omega = sqrt(a_omega/b_omega) = {:.6}", gains.k_omega);
+    } else {
+        let _ = writeln!(out, "  K_alpha = {:.6}, K_omega = {:.6}", gains.k_alpha, gains.k_omega);
+    }
+    let _ = writeln!(
+        out,
+        "  averaged time constants 1/(eps K): alpha {:.3} s, omega_x {:.3} s",
+        1.0 / (eps * gains.k_alpha),
+        1.0 / (eps * gains.k_omega)
+    );
+    let _ = writeln!(out, "\ndiscrete averaged solution (docs/model.md section 9), h = {h} s");
+    for (name, gain) in [("alpha", gains.k_alpha), ("omega_x", gains.k_omega)] {
+        let lambda = analysis::lambda(eps, gain, h);
+        let _ = writeln!(
+            out,
+            "  lambda_{name:<7} = 1 - eps h K = {lambda:.9}   Euler stable for h < 2/(eps K) = {:.4} s",
+            analysis::stability_limit_s(eps, gain)
+        );
+    }
 }

@@ -7,9 +7,9 @@ use std::fmt::Write;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::{Failure, Outcome};
 use crate::integrate::{Method, Tolerance, ticks};
 use crate::scenario::Scenario;
+use crate::session::{Failure, Outcome, print};
 use crate::sim::{Sim, Status, Summary};
 
 /// Fixed steps tried (s).
@@ -126,9 +126,9 @@ pub fn run(scenario: &Scenario, json: bool) -> Result<Outcome, Failure> {
     if json {
         // An array of rows; each names the reference it was measured against.
         let text = serde_json::to_string_pretty(&report.rows).map_err(Failure::running)?;
-        super::print(&format!("{text}\n"))?;
+        print(&format!("{text}\n"))?;
     } else {
-        super::print(&text(&report))?;
+        print(&text(&report))?;
     }
     Ok(Outcome::Done)
 }

@@ -17,6 +17,7 @@ pub const SCENARIOS: &[Builtin] = &[
         name: "bakry2022-jet-failure",
         text: include_str!("../../scenarios/bakry2022-jet-failure.toml"),
     },
+    Builtin { name: "bakry2022-averaging", text: include_str!("../../scenarios/bakry2022-averaging.toml") },
     Builtin { name: "bakry2022-dispersed", text: include_str!("../../scenarios/bakry2022-dispersed.toml") },
 ];
 

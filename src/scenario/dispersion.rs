@@ -3,6 +3,7 @@
 //! them with a seed derived from the campaign's master seed and the run index only.
 
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -10,6 +11,7 @@ use rand_distr::{Distribution, Normal};
 
 use super::doc::{self, KeyPath};
 use super::{Event, EventAction, Override, Scenario, ScenarioError};
+use crate::analysis::normal;
 use crate::control::JetId;
 use crate::integrate::ticks;
 
@@ -62,6 +64,29 @@ pub fn run_seed(master: u64, index: u64) -> u64 {
     splitmix64(master ^ splitmix64(index.wrapping_add(1)))
 }
 
+/// A dispersion that cannot be read or drawn.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct DispersionError(pub String);
+
+impl From<String> for DispersionError {
+    fn from(message: String) -> Self {
+        Self(message)
+    }
+}
+
+impl From<&str> for DispersionError {
+    fn from(message: &str) -> Self {
+        Self(message.to_string())
+    }
+}
+
+impl From<super::KeyError> for DispersionError {
+    fn from(e: super::KeyError) -> Self {
+        Self(e.to_string())
+    }
+}
+
 fn problem(key: &str, message: impl Into<String>) -> (String, String) {
     (key.to_string(), message.into())
 }
@@ -103,14 +128,14 @@ impl Dispersions {
     }
 
     /// Draws run `run_index`'s values with the seed `run_seed(master, run_index)`.
-    pub fn draw(&self, master: u64, run_index: u64) -> Result<Draw, String> {
+    pub fn draw(&self, master: u64, run_index: u64) -> Result<Draw, DispersionError> {
         let seed = run_seed(master, run_index);
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let mut values = Vec::with_capacity(self.keys.len());
         for (key, spread) in &self.keys {
             values.push((
                 key.clone(),
-                sample(spread, &mut rng).map_err(|e| format!("dispersions.{key}: {e}"))?,
+                sample(spread, &mut rng).map_err(|e| DispersionError(format!("dispersions.{key}: {e}")))?,
             ));
         }
         let mut failures = Vec::new();
@@ -151,14 +176,27 @@ impl Draw {
                 crate::control::JetFault::StuckOn => EventAction::StuckOn(*jet),
                 _ => EventAction::FailOff(*jet),
             };
-            scenario.events.push(Event { at_ns: ticks(*at_s), action, file_index: usize::MAX });
+            Arc::make_mut(&mut scenario.events).push(Event {
+                at_ns: ticks(*at_s),
+                action,
+                file_index: usize::MAX,
+            });
         }
-        scenario.events.sort_by_key(|e| e.at_ns);
+        Arc::make_mut(&mut scenario.events).sort_by_key(|e| e.at_ns);
         Ok(scenario)
     }
 }
 
-fn sample(spread: &Spread, rng: &mut ChaCha8Rng) -> Result<f64, String> {
+/// The probability a truncation [min, max] of N(mean, σ²) must keep, at the least.
+pub const MIN_TRUNCATED_PROBABILITY: f64 = 1e-6;
+
+/// Φ at the truncation's ends (0 and 1 where there is no bound).
+fn truncation_cdf(mean: f64, sigma: f64, min: Option<f64>, max: Option<f64>) -> (f64, f64) {
+    let at = |x: f64| normal::cdf((x - mean) / sigma);
+    (min.map_or(0.0, at), max.map_or(1.0, at))
+}
+
+fn sample(spread: &Spread, rng: &mut ChaCha8Rng) -> Result<f64, DispersionError> {
     match *spread {
         Spread::Uniform { min, max } => Ok(rng.random_range(min..max)),
         Spread::Normal { mean, sigma, min, max } => {
@@ -172,7 +210,12 @@ fn sample(spread: &Spread, rng: &mut ChaCha8Rng) -> Result<f64, String> {
                     return Ok(x);
                 }
             }
-            Err(format!("the truncation [{min:?}, {max:?}] leaves almost no probability"))
+            // A narrow truncation (checked at load to keep at least MIN_TRUNCATED_PROBABILITY):
+            // draw from its inverse CDF instead.
+            let (lo, hi) = truncation_cdf(mean, sigma, min, max);
+            let u: f64 = rng.random();
+            Ok((mean + sigma * normal::inverse_cdf(lo + u * (hi - lo)))
+                .clamp(min.unwrap_or(f64::NEG_INFINITY), max.unwrap_or(f64::INFINITY)))
         }
     }
 }
@@ -202,6 +245,13 @@ fn collect(
             ));
             continue;
         };
+        if inner.is_empty() {
+            problems.push(problem(
+                &key,
+                "is empty: give { normal = { sigma = … } } or { uniform = { min = …, max = … } }",
+            ));
+            continue;
+        }
         let is_leaf = inner.contains_key("normal") || inner.contains_key("uniform");
         if !is_leaf {
             collect(inner, &key, scenario, out, problems);
@@ -211,43 +261,43 @@ fn collect(
             Ok(spread) => {
                 out.keys.insert(key, spread);
             }
-            Err(message) => problems.push(problem(&key, message)),
+            Err(message) => problems.push(problem(&key, message.0)),
         }
     }
 }
 
-fn number(table: &toml::Table, name: &str) -> Result<Option<f64>, String> {
+fn number(table: &toml::Table, name: &str) -> Result<Option<f64>, DispersionError> {
     match table.get(name) {
         None => Ok(None),
         Some(toml::Value::Float(f)) => Ok(Some(*f)),
         Some(toml::Value::Integer(i)) => Ok(Some(*i as f64)),
-        Some(other) => Err(format!("`{name}` must be a number, not {}", other.type_str())),
+        Some(other) => Err(DispersionError(format!("`{name}` must be a number, not {}", other.type_str()))),
     }
 }
 
-fn only(table: &toml::Table, allowed: &[&str]) -> Result<(), String> {
+fn only(table: &toml::Table, allowed: &[&str]) -> Result<(), DispersionError> {
     match table.keys().find(|k| !allowed.contains(&k.as_str())) {
-        Some(k) => Err(format!("unknown field `{k}` (allowed: {})", allowed.join(", "))),
+        Some(k) => Err(DispersionError(format!("unknown field `{k}` (allowed: {})", allowed.join(", ")))),
         None => Ok(()),
     }
 }
 
 /// The nominal value of `key` in the scenario (after its overrides), which must be a number.
-fn nominal(key: &str, scenario: &Scenario) -> Result<f64, String> {
+fn nominal(key: &str, scenario: &Scenario) -> Result<f64, DispersionError> {
     let path = KeyPath::parse(key)?;
     if matches!(path.section(), Some("scenario" | "events" | "dispersions")) {
         return Err("this section cannot be dispersed".into());
     }
     let raw = crate::scenario::raw_value(scenario, &path)
-        .ok_or_else(|| format!("`{key}` is not a key of the scenario"))?;
+        .ok_or_else(|| DispersionError(format!("`{key}` is not a key of the scenario")))?;
     match raw {
         toml::Value::Float(f) => Ok(f),
         toml::Value::Integer(i) => Ok(i as f64),
-        other => Err(format!("`{key}` is a {}, not a number", other.type_str())),
+        other => Err(DispersionError(format!("`{key}` is a {}, not a number", other.type_str()))),
     }
 }
 
-fn leaf(key: &str, spec: &toml::Table, scenario: &Scenario) -> Result<Spread, String> {
+fn leaf(key: &str, spec: &toml::Table, scenario: &Scenario) -> Result<Spread, DispersionError> {
     let nominal = nominal(key, scenario)?;
     if spec.len() != 1 {
         return Err("give exactly one of `normal` or `uniform`".into());
@@ -257,14 +307,30 @@ fn leaf(key: &str, spec: &toml::Table, scenario: &Scenario) -> Result<Spread, St
         only(t, &["mean", "sigma", "min", "max"])?;
         let sigma = number(t, "sigma")?.ok_or("`normal` needs `sigma`")?;
         if !(sigma >= 0.0 && sigma.is_finite()) {
-            return Err(format!("sigma = {sigma}: must be a finite number >= 0"));
+            return Err(DispersionError(format!("sigma = {sigma}: must be a finite number >= 0")));
         }
         let mean = number(t, "mean")?.unwrap_or(nominal);
         let (min, max) = (number(t, "min")?, number(t, "max")?);
+        for (name, value) in [("mean", Some(mean)), ("min", min), ("max", max)] {
+            if let Some(v) = value.filter(|v| !v.is_finite()) {
+                return Err(DispersionError(format!("{name} = {v}: must be a finite number")));
+            }
+        }
         if let (Some(lo), Some(hi)) = (min, max)
             && lo >= hi
         {
-            return Err(format!("min = {lo} must be below max = {hi}"));
+            return Err(DispersionError(format!("min = {lo} must be below max = {hi}")));
+        }
+        if sigma > 0.0 {
+            let (lo, hi) = truncation_cdf(mean, sigma, min, max);
+            if hi - lo < MIN_TRUNCATED_PROBABILITY {
+                return Err(DispersionError(format!(
+                    "the truncation [{}, {}] keeps {:.1e} of the distribution's probability (at least {MIN_TRUNCATED_PROBABILITY:e} is needed)",
+                    min.map_or("-inf".into(), |v| v.to_string()),
+                    max.map_or("inf".into(), |v| v.to_string()),
+                    hi - lo
+                )));
+            }
         }
         return Ok(Spread::Normal { mean, sigma, min, max });
     }
@@ -274,7 +340,10 @@ fn leaf(key: &str, spec: &toml::Table, scenario: &Scenario) -> Result<Spread, St
     let min = number(uniform, "min")?.ok_or("`uniform` needs `min`")?;
     let max = number(uniform, "max")?.ok_or("`uniform` needs `max`")?;
     if min >= max || !min.is_finite() || !max.is_finite() {
-        return Err(format!("min = {min} must be below max = {max}"));
+        return Err(DispersionError(format!("min = {min} must be below max = {max}")));
+    }
+    if !(max - min).is_finite() {
+        return Err(DispersionError(format!("the width max - min = {} is not a finite number", max - min)));
     }
     Ok(Spread::Uniform { min, max })
 }
@@ -288,7 +357,7 @@ fn collect_jets(
     let max_time_s = crate::integrate::seconds(scenario.end.max_time_ns);
     for (name, value) in jets {
         let key = format!("jets.{name}");
-        let result = (|| -> Result<(JetId, JetRisk), String> {
+        let result = (|| -> Result<(JetId, JetRisk), DispersionError> {
             let jet = JetId::from_name(name).ok_or_else(|| {
                 let names: Vec<&str> = JetId::ALL.iter().map(|j| j.name()).collect();
                 format!("unknown jet `{name}` (jets: {})", names.join(", "))
@@ -310,7 +379,7 @@ fn collect_jets(
             }
             // A window past the time limit is allowed: a failure after the flight ends does nothing.
             if !(0.0 <= risk.from_s && risk.from_s <= risk.to_s && risk.to_s.is_finite()) {
-                return Err("the window needs 0 <= from_s <= to_s".to_string());
+                return Err("the window needs 0 <= from_s <= to_s".into());
             }
             Ok((jet, risk))
         })();
@@ -318,7 +387,7 @@ fn collect_jets(
             Ok((jet, risk)) => {
                 out.jets.insert(jet, risk);
             }
-            Err(message) => problems.push(problem(&key, message)),
+            Err(message) => problems.push(problem(&key, message.0)),
         }
     }
 }
@@ -336,9 +405,9 @@ mod tests {
         crate::scenario::from_source(source, &[])
     }
 
-    fn parse(dispersions: &str) -> Result<Dispersions, String> {
+    fn parse(dispersions: &str) -> Result<Dispersions, DispersionError> {
         let scenario = scenario_with(dispersions).map_err(|e| e.to_string())?;
-        Dispersions::parse(&scenario).map_err(|e| e.to_string())
+        Dispersions::parse(&scenario).map_err(|e| DispersionError(e.to_string()))
     }
 
     #[test]
@@ -366,7 +435,7 @@ mod tests {
             ("asymmetry.dy = 0.3", "must be a distribution"),
         ] {
             let error = parse(spec).unwrap_err();
-            assert!(error.contains(expected), "{spec}: {error}");
+            assert!(error.0.contains(expected), "{spec}: {error}");
         }
     }
 
@@ -390,9 +459,15 @@ mod tests {
             let value = d.draw(1, i).unwrap().values[0].1;
             assert!((0.05..=0.052).contains(&value));
         }
-        let empty =
-            parse("asymmetry.dy = { normal = { mean = 0, sigma = 0.001, min = 1, max = 2 } }").unwrap();
-        assert!(empty.draw(1, 0).unwrap_err().contains("truncation"));
+        let empty = parse("asymmetry.dy = { normal = { mean = 0, sigma = 0.001, min = 1, max = 2 } }");
+        assert!(empty.unwrap_err().0.contains("keeps"), "a truncation with no probability is a load error");
+        // 3.4e-6 of the probability: too little for rejection, drawn from the inverse CDF.
+        let narrow =
+            parse("asymmetry.dy = { normal = { mean = 0, sigma = 1, min = 4.5, max = 5 } }").unwrap();
+        for i in 0..50 {
+            let value = narrow.draw(3, i).unwrap().values[0].1;
+            assert!((4.5..=5.0).contains(&value), "{value}");
+        }
     }
 
     #[test]

@@ -3,6 +3,11 @@
 
 use std::fmt;
 
+/// A key path that does not parse, or does not fit the document.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct KeyError(pub String);
+
 /// One step of a key path.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Segment {
@@ -16,7 +21,7 @@ pub struct KeyPath(pub Vec<Segment>);
 
 impl KeyPath {
     /// Parses `a.b.c`, `events[1].time_s` or `events.1.time_s`.
-    pub fn parse(text: &str) -> Result<Self, String> {
+    pub fn parse(text: &str) -> Result<Self, KeyError> {
         let mut segments = Vec::new();
         for part in text.split('.') {
             let (name, indices) = match part.find('[') {
@@ -24,7 +29,7 @@ impl KeyPath {
                 None => (part, ""),
             };
             if name.is_empty() && indices.is_empty() {
-                return Err(format!("`{text}` is not a key path (empty part)"));
+                return Err(KeyError(format!("`{text}` is not a key path (empty part)")));
             }
             if !name.is_empty() {
                 match name.parse::<usize>() {
@@ -34,13 +39,15 @@ impl KeyPath {
             }
             let mut rest = indices;
             while let Some(stripped) = rest.strip_prefix('[') {
-                let close = stripped.find(']').ok_or_else(|| format!("`{text}`: unclosed `[`"))?;
-                let index = stripped[..close].parse::<usize>().map_err(|_| format!("`{text}`: bad index"))?;
+                let close = stripped.find(']').ok_or_else(|| KeyError(format!("`{text}`: unclosed `[`")))?;
+                let index = stripped[..close]
+                    .parse::<usize>()
+                    .map_err(|_| KeyError(format!("`{text}`: bad index")))?;
                 segments.push(Segment::Index(index));
                 rest = &stripped[close + 1..];
             }
             if !rest.is_empty() {
-                return Err(format!("`{text}` is not a key path"));
+                return Err(KeyError(format!("`{text}` is not a key path")));
             }
         }
         Ok(Self(segments))
@@ -99,8 +106,8 @@ pub fn parse_value(text: &str) -> toml::Value {
 }
 
 /// Sets `path` in `doc` to `value`, creating missing tables on the way.
-pub fn set(doc: &mut toml::Table, path: &KeyPath, value: toml::Value) -> Result<(), String> {
-    let Some((last, parents)) = path.0.split_last() else { return Err("empty key".to_string()) };
+pub fn set(doc: &mut toml::Table, path: &KeyPath, value: toml::Value) -> Result<(), KeyError> {
+    let Some((last, parents)) = path.0.split_last() else { return Err(KeyError("empty key".to_string())) };
     let mut current = Current::Table(doc);
     for (depth, segment) in parents.iter().enumerate() {
         let next = path.0.get(depth + 1);
@@ -120,7 +127,7 @@ impl<'a> Current<'a> {
         segment: &Segment,
         next: Option<&Segment>,
         path: &KeyPath,
-    ) -> Result<Current<'a>, String> {
+    ) -> Result<Current<'a>, KeyError> {
         let empty_container = || match next {
             Some(Segment::Index(_)) => toml::Value::Array(Vec::new()),
             _ => toml::Value::Table(toml::Table::new()),
@@ -131,20 +138,20 @@ impl<'a> Current<'a> {
             }
             (Current::Array(array), Segment::Index(index)) => {
                 let len = array.len();
-                array
-                    .get_mut(*index)
-                    .ok_or_else(|| format!("{path}: index {index} is out of range ({len} entries)"))?
+                array.get_mut(*index).ok_or_else(|| {
+                    KeyError(format!("{path}: index {index} is out of range ({len} entries)"))
+                })?
             }
-            _ => return Err(format!("{path}: does not match the document's structure")),
+            _ => return Err(KeyError(format!("{path}: does not match the document's structure"))),
         };
         match value {
             toml::Value::Table(table) => Ok(Current::Table(table)),
             toml::Value::Array(array) => Ok(Current::Array(array)),
-            _ => Err(format!("{path}: a part of this path is a value, not a table")),
+            _ => Err(KeyError(format!("{path}: a part of this path is a value, not a table"))),
         }
     }
 
-    fn assign(self, segment: &Segment, value: toml::Value, path: &KeyPath) -> Result<(), String> {
+    fn assign(self, segment: &Segment, value: toml::Value, path: &KeyPath) -> Result<(), KeyError> {
         match (self, segment) {
             (Current::Table(table), Segment::Key(key)) => {
                 table.insert(key.clone(), value);
@@ -152,13 +159,13 @@ impl<'a> Current<'a> {
             }
             (Current::Array(array), Segment::Index(index)) => {
                 let len = array.len();
-                let slot = array
-                    .get_mut(*index)
-                    .ok_or_else(|| format!("{path}: index {index} is out of range ({len} entries)"))?;
+                let slot = array.get_mut(*index).ok_or_else(|| {
+                    KeyError(format!("{path}: index {index} is out of range ({len} entries)"))
+                })?;
                 *slot = value;
                 Ok(())
             }
-            _ => Err(format!("{path}: does not match the document's structure")),
+            _ => Err(KeyError(format!("{path}: does not match the document's structure"))),
         }
     }
 }

@@ -29,7 +29,7 @@ pub enum ScenarioError {
     NotFound { name: String, available: Vec<String> },
     #[error("{origin}: cannot read: {error}")]
     Read { origin: String, error: std::io::Error },
-    #[error("{origin}:{line}:{column}: TOML syntax error: {message}")]
+    #[error("{origin}:{line}:{column}: TOML syntax error: {}", cap_echo(message))]
     Syntax { origin: String, line: usize, column: usize, message: String },
     #[error("{}", format_problems(origin, problems))]
     Invalid { origin: String, problems: Vec<Problem> },
@@ -73,4 +73,41 @@ impl ScenarioError {
             _ => &[],
         }
     }
+}
+
+/// An atmosphere table that cannot be read (the path and the reason).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct TableReadError(pub String);
+
+/// A value that is not allowed, and why (reported as a problem at its key).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct NotAllowed(pub String);
+
+/// The longest echo of the file's contents in a message: a hostile file (a 10 MB line, a
+/// password file) must not be printed back.
+const ECHO_CHARS: usize = 80;
+
+/// `message` with every run of text between backticks (what serde echoes of the file) cut
+/// to [`ECHO_CHARS`] and control characters escaped; the whole message is cut to four
+/// times that.
+pub fn cap_echo(message: &str) -> String {
+    let mut out = String::new();
+    for (i, part) in message.split('`').enumerate() {
+        if i > 0 {
+            out.push('`');
+        }
+        let quoted = i % 2 == 1;
+        let limit = if quoted { ECHO_CHARS } else { 4 * ECHO_CHARS };
+        let escaped: String = part.chars().flat_map(char::escape_debug).collect();
+        let text = if part.chars().any(char::is_control) { escaped } else { part.to_string() };
+        if text.chars().count() > limit {
+            out.extend(text.chars().take(limit));
+            out.push('…');
+        } else {
+            out.push_str(&text);
+        }
+    }
+    out
 }

@@ -2,9 +2,11 @@
 //! range-checked, `--set` overrides, and the built-in scenarios embedded in the binary.
 
 pub mod builtin;
+mod checker;
 pub mod dispersion;
 pub mod doc;
 mod error;
+pub mod laws;
 mod load;
 pub mod raw;
 mod validate;
@@ -12,14 +14,27 @@ mod validate;
 use std::path::PathBuf;
 use std::sync::Arc;
 
-pub use doc::KeyPath;
-pub use error::{Location, Problem, ScenarioError};
-pub use load::{from_source, load, resolve_argument};
+pub use doc::{KeyError, KeyPath};
+pub use error::{Location, NotAllowed, Problem, ScenarioError, TableReadError};
+pub use load::{INPUT_LIMIT_BYTES, from_source, load, read_input, resolve_argument};
 
-use crate::control::law::Weights;
-use crate::control::{ControlMode, JetId, ThrusterMode};
+use crate::control::{ControlMode, JetId, LawValues, ThrusterMode};
 use crate::integrate::{FixedEuler, Method, Rk4, Stepper, Tolerance, VariableEuler};
 use crate::model::{AtmosphereTable, Model, State};
+
+impl Scenario {
+    /// The files this scenario was read from (the scenario file and its atmosphere table),
+    /// so outputs can refuse to overwrite them. Built-in scenarios have none.
+    pub fn input_files(&self) -> Vec<PathBuf> {
+        let Origin::File(path) = &self.source.origin else { return Vec::new() };
+        let mut files = vec![path.clone()];
+        if let Some(table) = self.doc.get("atmosphere").and_then(|a| a.get("table")).and_then(|t| t.as_str())
+        {
+            files.push(path.parent().unwrap_or(std::path::Path::new("")).join(table));
+        }
+        files
+    }
+}
 
 /// Where a scenario's text came from.
 #[derive(Clone, Debug, PartialEq)]
@@ -56,20 +71,26 @@ pub struct Override {
 
 impl Override {
     /// Parses `KEY=VALUE`.
-    pub fn parse(text: &str) -> Result<Self, String> {
-        let (key, value) = text
-            .split_once('=')
-            .ok_or_else(|| format!("`{text}`: expected KEY=VALUE, e.g. integrator.method=variable"))?;
+    pub fn parse(text: &str) -> Result<Self, KeyError> {
+        if text.chars().any(char::is_control) {
+            let shown: String = text.chars().flat_map(char::escape_debug).take(80).collect();
+            return Err(KeyError(format!(
+                "`{shown}`: a --set may not hold a newline or other control character"
+            )));
+        }
+        let (key, value) = text.split_once('=').ok_or_else(|| {
+            KeyError(format!("`{text}`: expected KEY=VALUE, e.g. integrator.method=variable"))
+        })?;
         let path = KeyPath::parse(key.trim())?;
         Ok(Self { path, value: doc::parse_value(value.trim()), text: text.to_string() })
     }
 }
 
-/// The law, its weights and its sampling period.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The law the scenario names, every law's checked parameters, and the sampling period.
+#[derive(Clone, Debug, PartialEq)]
 pub struct ControlConfig {
     pub mode: ControlMode,
-    pub weights: Weights,
+    pub law_values: LawValues,
     pub period_ns: i64,
 }
 
@@ -85,6 +106,15 @@ impl JetPair {
     pub fn authority_n_m(&self) -> f64 {
         self.thrust_n * self.arm_m
     }
+}
+
+/// `[attitude]`: which attitude equations fly, and the rigid body's transverse-jet gate
+/// (docs/model.md section 13).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AttitudeConfig {
+    pub model: crate::model::AttitudeModel,
+    /// Half-width of the window in which the transverse jets may fire (rigid body only).
+    pub transverse_gate_rad: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -181,16 +211,20 @@ pub struct Scenario {
     pub entry: State,
     pub control: ControlConfig,
     pub thrusters: Thrusters,
+    pub attitude: AttitudeConfig,
     pub integrator: IntegratorConfig,
     pub end: EndConfig,
     pub criteria: Criteria,
-    pub events: Vec<Event>,
+    /// Shared: a `set` during a run keeps the same events.
+    pub events: Arc<Vec<Event>>,
     pub sample_every_ns: i64,
     /// The `[dispersions]` table, for campaigns.
     pub dispersions: Option<toml::Table>,
     pub source: Arc<Source>,
     /// The document after overrides: what `set` edits and what a written-out scenario holds.
     pub doc: toml::Table,
+    /// The `[[events]]` array of the document, kept apart from `doc`.
+    pub events_doc: Option<Arc<toml::Value>>,
     pub overrides: Vec<Override>,
     table: Option<Arc<AtmosphereTable>>,
 }
@@ -207,7 +241,7 @@ pub fn raw_value(scenario: &Scenario, path: &KeyPath) -> Option<toml::Value> {
 }
 
 /// Sections whose keys cannot change once a run has started.
-const FROZEN_SECTIONS: [&str; 5] = ["scenario", "atmosphere", "entry", "events", "dispersions"];
+const FROZEN_SECTIONS: [&str; 6] = ["scenario", "atmosphere", "entry", "events", "dispersions", "attitude"];
 
 impl Scenario {
     /// Builds a scenario from its text, applying `overrides`; `read_table` returns the text
@@ -215,7 +249,7 @@ impl Scenario {
     pub fn from_source(
         source: Source,
         overrides: &[Override],
-        read_table: &dyn Fn(&str) -> Result<String, String>,
+        read_table: &dyn Fn(&str) -> Result<String, TableReadError>,
     ) -> Result<Self, ScenarioError> {
         validate::build(Arc::new(source), overrides.to_vec(), validate::TableSource::Read(read_table), true)
     }
@@ -233,14 +267,16 @@ impl Scenario {
                 }],
             });
         }
-        let mut overrides = self.overrides.clone();
-        overrides.push(Override { path: key.clone(), text: format!("{key}={value}"), value });
-        validate::build(
-            self.source.clone(),
-            overrides,
-            validate::TableSource::Loaded(self.table.clone()),
-            false,
-        )
+        validate::rebuild(self, Override { path: key.clone(), text: format!("{key}={value}"), value })
+    }
+
+    /// The whole document as the scenario stands (its events included).
+    pub fn document(&self) -> toml::Table {
+        let mut doc = self.doc.clone();
+        if let Some(events) = &self.events_doc {
+            doc.insert("events".into(), (**events).clone());
+        }
+        doc
     }
 
     /// The same scenario with more values set (a campaign's dispersed values). Unlike
@@ -258,7 +294,7 @@ impl Scenario {
 
     /// The scenario document with its overrides applied, as TOML text.
     pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
-        toml::to_string(&self.doc)
+        toml::to_string(&self.document())
     }
 
     /// The altitude the run ends at: the parachute's, or the ground.

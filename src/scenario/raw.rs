@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::{ControlMode, ThrusterMode};
 use crate::integrate::Method;
+use crate::model::AttitudeModel;
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -25,6 +26,8 @@ pub struct RawScenario {
     pub events: Vec<RawEvent>,
     #[serde(default)]
     pub output: RawOutput,
+    #[serde(default)]
+    pub attitude: RawAttitude,
     /// Monte Carlo dispersions (checked by the campaign driver, which owns their meaning).
     #[serde(default)]
     pub dispersions: Option<toml::Table>,
@@ -116,10 +119,8 @@ pub struct RawEntry {
 #[serde(deny_unknown_fields)]
 pub struct RawControl {
     pub law: ControlMode,
-    pub a_alpha: f64,
-    pub b_alpha: f64,
-    pub a_omega: f64,
-    pub b_omega: f64,
+    /// The laws' own keys (the Bellman weights, `[control.deadband]`…) are read by
+    /// `scenario::laws` from each law's declared parameters.
     pub period_s: f64,
 }
 
@@ -230,5 +231,24 @@ fn default_sample_every() -> f64 {
 impl Default for RawOutput {
     fn default() -> Self {
         Self { sample_every_s: default_sample_every() }
+    }
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawAttitude {
+    #[serde(default)]
+    pub model: AttitudeModel,
+    #[serde(default = "default_transverse_gate")]
+    pub transverse_gate_rad: f64,
+}
+
+fn default_transverse_gate() -> f64 {
+    0.5
+}
+
+impl Default for RawAttitude {
+    fn default() -> Self {
+        Self { model: AttitudeModel::Paper, transverse_gate_rad: default_transverse_gate() }
     }
 }

@@ -3,13 +3,14 @@
 
 use std::sync::Arc;
 
+use super::checker::Checker;
 use super::doc::{self, KeyPath};
+use super::error::{NotAllowed, TableReadError, cap_echo};
 use super::raw::{AtmosphereModel, EventKind, RawScenario};
 use super::{
-    ControlConfig, Criteria, EndConfig, Event, EventAction, IntegratorConfig, JetPair, Location, Override,
-    Problem, Scenario, ScenarioError, Source, Thrusters,
+    AttitudeConfig, ControlConfig, Criteria, EndConfig, Event, EventAction, IntegratorConfig, JetPair,
+    Location, Override, Problem, Scenario, ScenarioError, Source, Thrusters,
 };
-use crate::control::law::Weights;
 use crate::control::{JetId, ThrusterMode};
 use crate::integrate::{Method, Tolerance, ticks};
 use crate::model::atmosphere::GLENN_CEILING_M;
@@ -18,7 +19,7 @@ use crate::model::{Aero, Atmosphere, AtmosphereTable, Model, Planet, State, Vehi
 /// How the atmosphere table is obtained.
 pub(super) enum TableSource<'a> {
     /// Read and parse it (first load).
-    Read(&'a dyn Fn(&str) -> Result<String, String>),
+    Read(&'a dyn Fn(&str) -> Result<String, TableReadError>),
     /// Already loaded (a `set` during a run cannot change the atmosphere).
     Loaded(Option<Arc<AtmosphereTable>>),
 }
@@ -29,19 +30,51 @@ pub(super) fn build(
     tables: TableSource<'_>,
     check_events: bool,
 ) -> Result<Scenario, ScenarioError> {
-    let origin = source.label();
-    let mut doc: toml::Table = toml::from_str(&source.text).map_err(|e| {
+    let doc: toml::Table = toml::from_str(&source.text).map_err(|e| {
         let (line, column) = doc::line_column(&source.text, e.span().map_or(0, |s| s.start));
         ScenarioError::Syntax {
-            origin: origin.clone(),
+            origin: source.label(),
             line,
             column,
             message: e.message().trim().to_string(),
         }
     })?;
+    build_from(source, overrides.clone(), overrides, doc, tables, check_events)
+}
+
+/// A scenario `set` during a run: the base's document (its events left out: they are
+/// frozen during a run and were checked at load) with one more value, checked again. Its
+/// cost does not grow with the number of events or of earlier sets.
+pub(super) fn rebuild(base: &Scenario, set: Override) -> Result<Scenario, ScenarioError> {
+    let doc = base.doc.clone();
+    let mut scenario = build_from(
+        base.source.clone(),
+        base.overrides.clone(),
+        vec![set],
+        doc,
+        TableSource::Loaded(base.table.clone()),
+        false,
+    )?;
+    scenario.events = base.events.clone();
+    scenario.events_doc = base.events_doc.clone();
+    Ok(scenario)
+}
+
+/// Applies `apply` to `doc` and checks the result; `overrides` is what the scenario keeps
+/// as its own overrides (problems are located at the last one that touches the key).
+fn build_from(
+    source: Arc<Source>,
+    overrides: Vec<Override>,
+    apply: Vec<Override>,
+    mut doc: toml::Table,
+    tables: TableSource<'_>,
+    check_events: bool,
+) -> Result<Scenario, ScenarioError> {
+    let origin = source.label();
+    let locating: Vec<&Override> = overrides.iter().chain(&apply).collect();
     let locate = |key: &KeyPath| -> Location {
         let key_text = key.to_string();
-        if let Some(o) = overrides.iter().rev().find(|o| {
+        if let Some(o) = locating.iter().rev().find(|o| {
             let set = o.path.to_string();
             key_text == set
                 || key_text.starts_with(&format!("{set}."))
@@ -58,19 +91,28 @@ pub(super) fn build(
         origin: origin.clone(),
         problems: problems
             .into_iter()
-            .map(|(key, message)| Problem { location: locate(&key), key: key.to_string(), message })
+            .map(|(key, message)| {
+                let (key, message) = name_missing_section(key, message);
+                Problem {
+                    location: locate(&key),
+                    key: cap_echo(&key.to_string()),
+                    message: cap_echo(&message),
+                }
+            })
             .collect(),
     };
 
-    for o in &overrides {
+    for o in &apply {
         doc::set(&mut doc, &o.path, o.value.clone())
-            .map_err(|message| invalid(vec![(o.path.clone(), message)]))?;
+            .map_err(|e| invalid(vec![(o.path.clone(), e.to_string())]))?;
     }
-    let raw: RawScenario =
-        serde_path_to_error::deserialize(toml::Value::Table(doc.clone())).map_err(|e| {
-            let key = KeyPath::from_serde(e.path());
-            invalid(vec![(key, e.inner().message().trim().replace("expected f64", "expected a number"))])
-        })?;
+    // The laws' keys are checked by the laws' own rules (`laws`), not by serde.
+    let mut fixed = doc.clone();
+    super::laws::strip(&mut fixed);
+    let raw: RawScenario = serde_path_to_error::deserialize(toml::Value::Table(fixed)).map_err(|e| {
+        let key = KeyPath::from_serde(e.path());
+        invalid(vec![(key, e.inner().message().trim().replace("expected f64", "expected a number"))])
+    })?;
 
     let mut checker = Checker::default();
     let table = match (&raw.atmosphere.model, tables) {
@@ -83,14 +125,23 @@ pub(super) fn build(
         check_set_events(scenario, &mut checker);
     }
     match scenario {
-        Some(scenario) if checker.problems.is_empty() => Ok(scenario),
+        Some(scenario) if checker.problems.is_empty() => {
+            // Dispersions are part of the scenario: a spread that cannot be drawn is a load
+            // error wherever the scenario is loaded, not a campaign's surprise. (Only at the
+            // first load: a campaign run's drawn values or a set during a run leave them as
+            // they were checked, and checking them again per run would cost a campaign time.)
+            if check_events && scenario.dispersions.is_some() {
+                super::dispersion::Dispersions::parse(&scenario)?;
+            }
+            Ok(scenario)
+        }
         _ => Err(invalid(checker.problems)),
     }
 }
 
 fn load_table(
     raw: &RawScenario,
-    read: &dyn Fn(&str) -> Result<String, String>,
+    read: &dyn Fn(&str) -> Result<String, TableReadError>,
     checker: &mut Checker,
 ) -> Option<Arc<AtmosphereTable>> {
     let key = KeyPath::parse("atmosphere.table").ok()?;
@@ -111,50 +162,6 @@ fn load_table(
             checker.problem(&key, format!("`{name}`: {e}"));
             None
         }
-    }
-}
-
-/// Collects problems, each under its key path.
-#[derive(Default)]
-struct Checker {
-    problems: Vec<(KeyPath, String)>,
-}
-
-impl Checker {
-    fn problem(&mut self, key: &KeyPath, message: impl Into<String>) {
-        self.problems.push((key.clone(), message.into()));
-    }
-
-    fn require(&mut self, section: &str, name: &str, value: f64, ok: bool, rule: &str) -> f64 {
-        let key = KeyPath(vec![doc::Segment::Key(section.into()), doc::Segment::Key(name.into())]);
-        if !value.is_finite() {
-            self.problem(&key, format!("{value} is not a finite number"));
-        } else if !ok {
-            self.problem(&key, format!("{value}: must be {rule}"));
-        }
-        value
-    }
-
-    fn positive(&mut self, section: &str, name: &str, value: f64) -> f64 {
-        self.require(section, name, value, value > 0.0, "> 0")
-    }
-
-    fn non_negative(&mut self, section: &str, name: &str, value: f64) -> f64 {
-        self.require(section, name, value, value >= 0.0, ">= 0")
-    }
-
-    fn negative(&mut self, section: &str, name: &str, value: f64) -> f64 {
-        self.require(section, name, value, value < 0.0, "< 0")
-    }
-
-    fn finite(&mut self, section: &str, name: &str, value: f64) -> f64 {
-        self.require(section, name, value, true, "finite")
-    }
-
-    /// A positive duration, at least one nanosecond tick.
-    fn duration_ns(&mut self, section: &str, name: &str, value: f64) -> i64 {
-        self.require(section, name, value, value >= 1e-9, ">= 1e-9 s (one clock tick)");
-        ticks(value.max(0.0))
     }
 }
 
@@ -205,7 +212,13 @@ fn check(
 
     let e = &raw.entry;
     let entry = State {
-        velocity_m_s: c.positive("entry", "velocity_m_s", e.velocity_m_s),
+        velocity_m_s: c.within(
+            "entry",
+            "velocity_m_s",
+            e.velocity_m_s,
+            (1e-3, MAX_ENTRY_SPEED_M_S),
+            "no Mars entry is faster; the escape speed is 5 km/s",
+        ),
         flight_path_rad: c.require(
             "entry",
             "flight_path_angle_rad",
@@ -243,16 +256,15 @@ fn check(
 
     let control = ControlConfig {
         mode: raw.control.law,
-        weights: Weights {
-            a_alpha: c.positive("control", "a_alpha", raw.control.a_alpha),
-            b_alpha: c.positive("control", "b_alpha", raw.control.b_alpha),
-            a_omega: c.positive("control", "a_omega", raw.control.a_omega),
-            b_omega: c.positive("control", "b_omega", raw.control.b_omega),
-        },
+        law_values: super::laws::check(&doc, c),
         period_ns: c.duration_ns("control", "period_s", raw.control.period_s),
     };
     if control.mode == crate::control::ControlMode::Manual {
-        c.problem(&key("control.law"), "must be `bellman` or `off` (manual control is for the console)");
+        let laws: Vec<&str> = crate::control::LawKind::ALL.iter().map(|k| k.name()).collect();
+        c.problem(
+            &key("control.law"),
+            format!("must be one of {}, off (manual control is for the console)", laws.join(", ")),
+        );
     }
 
     let t = &raw.thrusters;
@@ -277,6 +289,7 @@ fn check(
         );
     }
 
+    let attitude = check_attitude(raw, c);
     let integrator = check_integrator(raw, c);
     let cr = &raw.criteria;
     let criteria = Criteria {
@@ -303,17 +316,58 @@ fn check(
         entry,
         control,
         thrusters,
+        attitude,
         integrator,
         end,
         criteria,
-        events,
+        events: Arc::new(events),
         sample_every_ns,
         dispersions: raw.dispersions.clone(),
         source,
-        doc,
+        events_doc: doc.get("events").cloned().map(Arc::new),
+        doc: without_events(doc),
         overrides,
         table,
     })
+}
+
+/// The fastest entry a scenario may give (m/s).
+const MAX_ENTRY_SPEED_M_S: f64 = 30_000.0;
+/// The tightest relative tolerance of the variable step: below it rounding alone makes
+/// every step fail and the step would grind at its minimum.
+const MIN_RTOL: f64 = 1e-12;
+
+/// A section missing from the file is reported at its own name, not at the empty path of
+/// the whole document.
+fn name_missing_section(key: KeyPath, message: String) -> (KeyPath, String) {
+    if !key.0.is_empty() {
+        return (key, message);
+    }
+    match message.strip_prefix("missing field `").and_then(|rest| rest.strip_suffix('`')) {
+        Some(section) => (KeyPath(vec![doc::Segment::Key(section.into())]), "this section is missing".into()),
+        None => (KeyPath(vec![doc::Segment::Key("(document)".into())]), message),
+    }
+}
+
+/// The document without its `[[events]]` (kept apart so a `set` during a run does not copy
+/// every event).
+fn without_events(mut doc: toml::Table) -> toml::Table {
+    doc.remove("events");
+    doc
+}
+
+/// `[attitude]`: the gate is a half-width in (0, π/2] (at π/2 the jets fire whatever the
+/// direction), docs/model.md section 13.
+fn check_attitude(raw: &RawScenario, c: &mut Checker) -> AttitudeConfig {
+    let a = &raw.attitude;
+    let transverse_gate_rad = c.require(
+        "attitude",
+        "transverse_gate_rad",
+        a.transverse_gate_rad,
+        a.transverse_gate_rad > 0.0 && a.transverse_gate_rad <= std::f64::consts::FRAC_PI_2,
+        "within (0, π/2]",
+    );
+    AttitudeConfig { model: a.model, transverse_gate_rad }
 }
 
 fn check_atmosphere(
@@ -391,7 +445,13 @@ fn check_integrator(raw: &RawScenario, c: &mut Checker) -> IntegratorConfig {
         method: i.method,
         step_ns: c.duration_ns("integrator", "step_s", i.step_s),
         tolerance: Tolerance {
-            rtol: c.positive("integrator", "rtol", i.rtol),
+            rtol: c.within(
+                "integrator",
+                "rtol",
+                i.rtol,
+                (MIN_RTOL, 1.0),
+                "a tighter tolerance is below what f64 arithmetic can meet",
+            ),
             atol: c.positive("integrator", "atol", i.atol),
         },
         min_step_ns: c.duration_ns("integrator", "min_step_s", i.min_step_s),
@@ -424,11 +484,11 @@ fn check_events(raw: &RawScenario, max_time_ns: i64, c: &mut Checker) -> Vec<Eve
             c.problem(&field("time_s"), format!("{}: must be within [0, end.max_time_s]", event.time_s));
             continue;
         }
-        let jet = || -> Result<JetId, String> {
-            let name = event.jet.as_deref().ok_or("this action needs `jet`")?;
+        let jet = || -> Result<JetId, NotAllowed> {
+            let name = event.jet.as_deref().ok_or_else(|| NotAllowed("this action needs `jet`".into()))?;
             JetId::from_name(name).ok_or_else(|| {
                 let names: Vec<&str> = JetId::ALL.iter().map(|j| j.name()).collect();
-                format!("unknown jet `{name}` (jets: {})", names.join(", "))
+                NotAllowed(format!("unknown jet `{name}` (jets: {})", names.join(", ")))
             })
         };
         let needs_jet = matches!(event.action, EventKind::FailOff | EventKind::StuckOn | EventKind::Restore);
@@ -446,7 +506,7 @@ fn check_events(raw: &RawScenario, max_time_ns: i64, c: &mut Checker) -> Vec<Eve
                     _ => EventAction::Restore(jet),
                 },
                 Err(message) => {
-                    c.problem(&field("jet"), message);
+                    c.problem(&field("jet"), message.0);
                     continue;
                 }
             },
@@ -460,7 +520,7 @@ fn check_events(raw: &RawScenario, max_time_ns: i64, c: &mut Checker) -> Vec<Eve
                 match KeyPath::parse(key_text) {
                     Ok(path) => EventAction::Set { key: path, value: value.clone() },
                     Err(message) => {
-                        c.problem(&field("key"), message);
+                        c.problem(&field("key"), message.to_string());
                         continue;
                     }
                 }
@@ -477,7 +537,7 @@ fn check_events(raw: &RawScenario, max_time_ns: i64, c: &mut Checker) -> Vec<Eve
 /// applied in time order, each must leave a valid scenario.
 fn check_set_events(scenario: &Scenario, c: &mut Checker) {
     let mut current = scenario.clone();
-    for event in &scenario.events {
+    for event in scenario.events.iter() {
         let EventAction::Set { key: path, value } = &event.action else { continue };
         let index = event.file_index;
         match current.with_set(path, value.clone()) {

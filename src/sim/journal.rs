@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{Command, JournalEntry, Observer, Sim, Status};
+use super::{Command, JournalEntry, Observer, Sim};
 use crate::control::{ControlMode, JetFault, JetId};
 use crate::scenario::{KeyPath, Override, Scenario, ScenarioError, Source};
 
@@ -40,7 +40,7 @@ pub struct Journal {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Expected {
-    pub end_reason: String,
+    pub end_reason: super::RunEnd,
     pub end_time_s: f64,
     pub end_altitude_m: f64,
     pub alpha_end_rad: f64,
@@ -53,7 +53,7 @@ pub struct Expected {
 impl Expected {
     pub fn of(summary: &super::Summary) -> Self {
         Self {
-            end_reason: summary.end_reason.clone(),
+            end_reason: summary.end_reason,
             end_time_s: summary.end_time_s,
             end_altitude_m: summary.end_altitude_m,
             alpha_end_rad: summary.alpha_end_rad,
@@ -155,6 +155,11 @@ impl From<&Command> for Action {
     }
 }
 
+/// A journal line that names no command.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct LineError(pub String);
+
 /// Why a journal cannot be replayed.
 #[derive(Debug, thiserror::Error)]
 pub enum JournalError {
@@ -170,14 +175,18 @@ pub enum JournalError {
 
 impl Action {
     /// The command this line stands for.
-    pub fn to_command(&self) -> Result<Command, String> {
-        let jet = |name: &str| JetId::from_name(name).ok_or_else(|| format!("unknown jet `{name}`"));
+    pub fn to_command(&self) -> Result<Command, LineError> {
+        let jet =
+            |name: &str| JetId::from_name(name).ok_or_else(|| LineError(format!("unknown jet `{name}`")));
         Ok(match self {
             Action::JetFault { jet: name, fault } => {
                 Command::SetJetFault { jet: jet(name)?, fault: (*fault).into() }
             }
             Action::Control { mode } => Command::SetControl(*mode),
-            Action::Set { key, value } => Command::Set { key: KeyPath::parse(key)?, value: value.clone() },
+            Action::Set { key, value } => Command::Set {
+                key: KeyPath::parse(key).map_err(|e| LineError(e.to_string()))?,
+                value: value.clone(),
+            },
             Action::Fire { jet: name, duration_ns } => {
                 Command::Fire { jet: jet(name)?, duration_ns: *duration_ns }
             }
@@ -257,7 +266,7 @@ impl Journal {
                     return Err(fail("commands must be in time order".into()));
                 }
                 previous = line.t_ns;
-                line.action.to_command().map(|c| (line.t_ns, c)).map_err(fail)
+                line.action.to_command().map(|c| (line.t_ns, c)).map_err(|e| fail(e.to_string()))
             })
             .collect()
     }
@@ -329,30 +338,12 @@ impl Replayer {
         self.interrupted_at_ns = None;
         self.expected = None;
     }
-
-    /// Replays everything, headless, to the end of the flight.
-    pub fn run<O: Observer + ?Sized>(mut self, sim: &mut Sim, observer: &mut O) -> Result<(), JournalError> {
-        self.apply_due(sim, observer)?;
-        while *sim.status() == Status::Running {
-            match self.next_tick() {
-                Some(t) => {
-                    sim.advance_to(t, observer);
-                    self.apply_due(sim, observer)?;
-                }
-                None => {
-                    sim.run(observer);
-                }
-            }
-        }
-        Ok(())
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::integrate::ticks;
-    use crate::record::MemoryRecorder;
 
     fn scenario() -> Scenario {
         crate::scenario::load("bakry2022", &[Override::parse("end.max_time_s=60").unwrap()]).unwrap()
@@ -379,51 +370,6 @@ mod tests {
         let commands = back.parsed_commands().unwrap();
         assert_eq!(commands.len(), 5);
         assert!(commands.iter().zip(sim.journal()).all(|((t, c), e)| *t == e.t_ns && *c == e.command));
-    }
-
-    #[test]
-    fn replaying_a_journal_reproduces_the_flight_bit_for_bit() {
-        // The original flight, driven in uneven chunks as a console would.
-        let mut original = Sim::new(scenario());
-        let mut journal = Journal::new(original.scenario(), String::new());
-        let mut original_memory = MemoryRecorder::default();
-        original.advance_to(ticks(2.0) + 777, &mut original_memory);
-        original.apply(Command::SetControl(ControlMode::Manual), &mut original_memory).unwrap();
-        original.advance_to(ticks(4.1), &mut original_memory);
-        original
-            .apply(Command::Fire { jet: JetId::RollPlus, duration_ns: 80_000_000 }, &mut original_memory)
-            .unwrap();
-        original.advance_to(ticks(9.3), &mut original_memory);
-        original.apply(Command::SetControl(ControlMode::Bellman), &mut original_memory).unwrap();
-        let set =
-            Command::Set { key: KeyPath::parse("integrator.method").unwrap(), value: "variable".into() };
-        original.apply(set, &mut original_memory).unwrap();
-        original.advance_to(ticks(20.0) + 12_345, &mut original_memory);
-        original.interrupt(&mut original_memory);
-        journal.record(original.journal());
-        journal.interrupted_at_ns = Some(original.t_ns());
-
-        let journal = Journal::from_toml(&journal.to_toml().unwrap()).unwrap();
-        let replay_scenario =
-            crate::scenario::from_source(journal.source(), &journal.parsed_overrides().unwrap()).unwrap();
-        let mut replay = Sim::new(replay_scenario);
-        let mut replay_memory = MemoryRecorder::default();
-        Replayer::new(&journal).unwrap().run(&mut replay, &mut replay_memory).unwrap();
-
-        assert_eq!(replay.summary(), original.summary());
-        assert!(Expected::of(&original.summary()).differences(&replay.summary()).is_empty());
-        assert_eq!(replay_memory.samples, original_memory.samples);
-        assert_eq!(replay_memory.edges, original_memory.edges);
-        assert_eq!(replay.t_ns(), original.t_ns());
-    }
-
-    #[test]
-    fn a_command_off_the_step_grid_is_refused() {
-        let mut journal = Journal::new(&scenario(), String::new());
-        journal.commands.push(JournalLine { t_ns: 1_500, action: Action::Mark { note: "odd".into() } });
-        let mut sim = Sim::new(scenario());
-        let error = Replayer::new(&journal).unwrap().run(&mut sim, &mut ()).unwrap_err();
-        assert!(error.to_string().contains("without a step boundary"), "{error}");
     }
 
     #[test]

@@ -6,24 +6,29 @@ mod command;
 pub mod journal;
 mod observer;
 mod physics;
+mod rigid;
 pub mod stats;
 mod summary;
+mod summary_text;
 
 pub use command::{Command, CommandError};
 pub use observer::{Firing, JetEdge, Level, LogEntry, Observer, Sample};
 pub use physics::Physics;
-pub use summary::{Criterion, EndReason, Summary};
+pub use rigid::BodyAttitude;
+pub use summary::{Criterion, EndReason, RunEnd, Summary};
+pub use summary_text::NO_GAINS;
 
 use crate::control::pulse::JetAvailability;
 use crate::control::{
     Channel, ControlMode, JetBank, JetFault, JetId, Polarity, PulseChannel, ThrusterMode, Torque,
 };
-use crate::integrate::{OdeState, Stepper, locate_crossing, seconds};
-use crate::model::{Environment, STANDARD_GRAVITY_M_S2, State};
+use crate::integrate::{Dynamics, OdeState, Stepper, locate_crossing, seconds};
+use crate::model::{Environment, RigidState, STANDARD_GRAVITY_M_S2, State};
 use crate::scenario::{EventAction, Scenario};
+use rigid::RigidFlight;
 use stats::{Stats, Threshold};
 
-/// How close to the end altitude the final state must land (MODEL.md section 8).
+/// How close to the end altitude the final state must land (docs/model.md section 8).
 pub const CROSSING_TOLERANCE_M: f64 = 1e-3;
 
 /// Why a run failed while running.
@@ -37,6 +42,13 @@ pub enum SimError {
         "altitude {altitude_m} m at t = {time_s} s left the atmosphere model's range [{low_m}, {high_m}] m"
     )]
     OutsideAtmosphere { time_s: f64, altitude_m: f64, low_m: f64, high_m: f64 },
+    /// The step crossed the end altitude too fast for the crossing to be located (a state
+    /// far outside what the model describes).
+    #[error("the end altitude could not be located: the step ended at H = {altitude_m} m (t = {time_s} s)")]
+    Crossing { time_s: f64, altitude_m: f64 },
+    /// An output the flight writes to failed (a full disk): the flight stops there.
+    #[error("an output failed at t = {time_s} s: {message}")]
+    Output { time_s: f64, message: String },
 }
 
 /// Where a run stands.
@@ -62,7 +74,7 @@ pub struct Counters {
     pub rhs_evaluations: u64,
 }
 
-/// The averaged closed loop of MODEL.md section 9 over the steps actually taken:
+/// The averaged closed loop of docs/model.md section 9 over the steps actually taken:
 /// x_avg ← x_avg·(1 − ε·K·h), K = 0 while the law is not in command.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Averaged {
@@ -76,7 +88,10 @@ pub struct Sim {
     physics: Physics,
     stepper: Stepper,
     t_ns: i64,
+    /// The paper model's state, or what the law sees of the rigid body when that flies.
     x: State,
+    /// The rigid-body state (docs/model.md section 13) when `attitude.model = "rigid_body"`.
+    rigid: Option<RigidFlight>,
     /// Environment and rates at `x` with the control now in force: f(x) for the next step.
     env: Environment,
     rates: State,
@@ -88,10 +103,12 @@ pub struct Sim {
     applied: Torque,
     /// Altitudes the atmosphere model covers.
     atmosphere_range_m: (f64, f64),
-    /// ε·max(K) of the law in command (0 when it is not), kept in step with `physics`.
-    decay_rate_limit_rad_s: f64,
-    /// ε·K_α, ε·K_ω of the law in command (0 when it is not): the averaged loop's decay.
-    averaged_decay_per_s: [f64; 2],
+    /// ε·max(K) of the law in command (0 when none is, None for a law without gains),
+    /// kept in step with `physics`.
+    decay_rate_limit_rad_s: Option<f64>,
+    /// ε·K_α, ε·K_ω of the law in command (0 when none is): the averaged loop's decay;
+    /// None once a law without gains has commanded.
+    averaged_decay_per_s: Option<[f64; 2]>,
     /// The jets' on/off state last reported as edges.
     reported_on: [bool; 4],
     next_period_ns: i64,
@@ -100,7 +117,8 @@ pub struct Sim {
     next_sample_ns: i64,
     last_sample_ns: Option<i64>,
     last_step_ns: i64,
-    averaged: Averaged,
+    /// The averaged prediction; None once a law without linear gains has commanded.
+    averaged: Option<Averaged>,
     stats: Stats,
     counters: Counters,
     status: Status,
@@ -114,7 +132,8 @@ impl Sim {
         let physics = Physics::new(&scenario, scenario.control.mode);
         let decay_rate_limit_rad_s = Self::compute_decay_rate_limit(&physics);
         let averaged_decay_per_s = Self::compute_averaged_decay(&physics);
-        let x = scenario.entry;
+        let rigid = RigidFlight::new(&scenario);
+        let x = rigid.as_ref().map_or(scenario.entry, |r| r.view(&scenario.entry));
         let env = physics.model.environment(&x);
         let stats = Stats {
             alpha: Threshold::new(scenario.criteria.settle_alpha_rad),
@@ -126,6 +145,7 @@ impl Sim {
             physics,
             t_ns: 0,
             x,
+            rigid,
             env,
             rates: State::default(),
             jets: JetBank::default(),
@@ -142,7 +162,8 @@ impl Sim {
             next_sample_ns: 0,
             last_sample_ns: None,
             last_step_ns: 0,
-            averaged: Averaged { alpha_rad: x.alpha_rad, omega_x_rad_s: x.roll_rate_rad_s },
+            averaged: averaged_decay_per_s
+                .map(|_| Averaged { alpha_rad: x.alpha_rad, omega_x_rad_s: x.roll_rate_rad_s }),
             stats,
             counters: Counters::default(),
             status: Status::Running,
@@ -185,7 +206,7 @@ impl Sim {
     pub fn stepper(&self) -> &Stepper {
         &self.stepper
     }
-    pub fn averaged(&self) -> Averaged {
+    pub fn averaged(&self) -> Option<Averaged> {
         self.averaged
     }
     pub fn counters(&self) -> Counters {
@@ -205,8 +226,16 @@ impl Sim {
     /// past it: frame times never shape the steps) or the run ends.
     pub fn advance_to<O: Observer + ?Sized>(&mut self, target_ns: i64, observer: &mut O) -> &Status {
         self.ensure_started(observer);
-        while self.status == Status::Running && self.t_ns < target_ns {
-            self.step(observer);
+        // The attitude model is chosen once per call, outside the loop: the paper model's
+        // step does no work for the other model.
+        if self.rigid.is_some() {
+            while self.status == Status::Running && self.t_ns < target_ns {
+                self.step_rigid(observer);
+            }
+        } else {
+            while self.status == Status::Running && self.t_ns < target_ns {
+                self.step(observer);
+            }
         }
         &self.status
     }
@@ -241,7 +270,17 @@ impl Sim {
         }
     }
 
-    /// The summary of MODEL.md section 10, for the run so far.
+    /// Ends the run as failed because an output it writes to failed (the driver's call:
+    /// the simulation itself does no I/O).
+    pub fn fail_output<O: Observer + ?Sized>(&mut self, message: String, observer: &mut O) {
+        self.ensure_started(observer);
+        if self.status == Status::Running {
+            let error = SimError::Output { time_s: self.time_s(), message };
+            self.finish(Status::Failed(error), observer);
+        }
+    }
+
+    /// The summary of docs/model.md section 10, for the run so far.
     pub fn summary(&self) -> Summary {
         Summary::of(self)
     }
@@ -260,55 +299,79 @@ impl Sim {
         self.emit_sample(observer);
     }
 
-    /// One step: bounded by the next event, located exactly on the end altitude.
+    /// One step of the paper model: bounded by the next event, located exactly on the end
+    /// altitude ([`Sim::step_rigid`] is the rigid body's).
     fn step<O: Observer + ?Sized>(&mut self, observer: &mut O) {
         let limit_ns = self.next_boundary_ns - self.t_ns;
+        let end_altitude_m = self.scenario.end.parachute_altitude_m;
         let physics = &self.physics;
         let dynamics = |x: &State| physics.rates(x);
-        let step = match self.stepper.step(&dynamics, self.t_ns, &self.x, &self.rates, limit_ns) {
-            Ok(step) => step,
-            Err(e) => {
-                self.counters.rejected_steps += 1;
-                self.finish(Status::Failed(e.into()), observer);
-                return;
+        let gap = |x: &State| x.altitude_m - end_altitude_m;
+        let (x0, f0) = (self.x, self.rates);
+        let step =
+            step_to_end(&mut self.stepper, &mut self.counters, &dynamics, self.t_ns, &x0, &f0, limit_ns, gap);
+        match step {
+            Ok(s) => {
+                self.conclude_step::<false, O>(s.duration_ns, s.duration_s, s.state, s.crossed, observer)
             }
-        };
-        let mut duration_ns = step.duration_ns;
-        let mut duration_s = step.duration_s;
-        let mut next = step.state;
-        self.counters.steps += 1;
-        self.counters.rejected_steps += step.rejected;
-        self.counters.rhs_evaluations += step.rhs_evaluations;
-
-        let end_altitude_m = self.scenario.end.parachute_altitude_m;
-        let crossed = next.altitude_m <= end_altitude_m;
-        if crossed {
-            let stepper = &self.stepper;
-            let (x0, f0) = (self.x, self.rates);
-            let crossing = locate_crossing(
-                duration_ns,
-                x0.altitude_m - end_altitude_m,
-                next,
-                next.altitude_m - end_altitude_m,
-                |x: &State| x.altitude_m - end_altitude_m,
-                |tau_ns| stepper.advance_exact(&dynamics, &x0, &f0, tau_ns),
-                CROSSING_TOLERANCE_M,
-            );
-            duration_ns = crossing.duration_ns;
-            duration_s = seconds(duration_ns);
-            next = crossing.state;
-            self.counters.rhs_evaluations += crossing.rhs_evaluations;
+            Err(e) => self.finish(Status::Failed(e.into()), observer),
         }
+    }
 
+    /// One step of the rigid-body model (docs/model.md section 13): the same bounds and
+    /// crossing as [`Sim::step`], on the rigid state; the law's view follows from it.
+    fn step_rigid<O: Observer + ?Sized>(&mut self, observer: &mut O) {
+        let Some(rigid) = &mut self.rigid else { return };
+        let limit_ns = self.next_boundary_ns - self.t_ns;
+        let end_altitude_m = self.scenario.end.parachute_altitude_m;
+        let (physics, flight) = (&self.physics, &*rigid);
+        let dynamics = |x: &RigidState| flight.rates_at(physics, x);
+        let gap = |x: &RigidState| x.altitude_m - end_altitude_m;
+        let (x0, f0) = (rigid.x, rigid.rates);
+        let step =
+            step_to_end(&mut self.stepper, &mut self.counters, &dynamics, self.t_ns, &x0, &f0, limit_ns, gap);
+        match step {
+            Ok(s) => {
+                rigid.x = s.state;
+                let view = rigid.view(&self.x);
+                self.conclude_step::<true, O>(s.duration_ns, s.duration_s, view, s.crossed, observer);
+            }
+            Err(e) => self.finish(Status::Failed(e.into()), observer),
+        }
+    }
+
+    /// The rest of a step once its end state `next` is known: tallies, f(x) there (by
+    /// the model's refresh), statistics, the end of the run, and what is due at the new tick.
+    #[inline(always)]
+    fn conclude_step<const RIGID: bool, O: Observer + ?Sized>(
+        &mut self,
+        duration_ns: i64,
+        duration_s: f64,
+        next: State,
+        crossed: bool,
+        observer: &mut O,
+    ) {
+        let end_altitude_m = self.scenario.end.parachute_altitude_m;
         self.account_step(duration_ns, duration_s);
         self.t_ns += duration_ns;
         self.x = next;
         self.last_step_ns = duration_ns;
+        let located = (next.altitude_m - end_altitude_m).abs() <= CROSSING_TOLERANCE_M;
+        if crossed && !located {
+            let error = SimError::Crossing { time_s: self.time_s(), altitude_m: next.altitude_m };
+            self.finish(Status::Failed(error), observer);
+            return;
+        }
         if !next.is_finite() {
             self.finish(Status::Failed(SimError::NonFinite { time_s: self.time_s(), state: next }), observer);
             return;
         }
-        self.refresh_rates();
+        // Chosen at compile time, so the paper model's refresh is inlined into its step.
+        if RIGID {
+            self.refresh_rigid_rates();
+        } else {
+            self.refresh_paper_rates();
+        }
         self.update_stats(observer);
         let (low_m, high_m) = self.atmosphere_range_m;
         if !crossed && !(low_m..=high_m).contains(&next.altitude_m) {
@@ -351,9 +414,12 @@ impl Sim {
             }
             ThrusterMode::Ideal => self.account_ideal_step(duration_ns, duration_s),
         }
-        let [alpha_decay, omega_decay] = self.averaged_decay_per_s;
-        self.averaged.alpha_rad *= 1.0 - alpha_decay * duration_s;
-        self.averaged.omega_x_rad_s *= 1.0 - omega_decay * duration_s;
+        if let (Some(averaged), Some([alpha_decay, omega_decay])) =
+            (&mut self.averaged, self.averaged_decay_per_s)
+        {
+            averaged.alpha_rad *= 1.0 - alpha_decay * duration_s;
+            averaged.omega_x_rad_s *= 1.0 - omega_decay * duration_s;
+        }
     }
 
     /// Ideal mode: the continuous law's torque at the step start, as jet on-time and
@@ -382,9 +448,39 @@ impl Sim {
 
     /// f(x), the environment and the control at the current state with the control now in
     /// force (one right-hand-side evaluation, reused as f(x0) by the next step).
-    #[inline(always)]
     fn refresh_rates(&mut self) {
+        if self.rigid.is_some() {
+            self.refresh_rigid_rates();
+        } else {
+            self.refresh_paper_rates();
+        }
+    }
+
+    /// [`Sim::refresh_rates`] for the rigid body (docs/model.md section 13).
+    fn refresh_rigid_rates(&mut self) {
+        let Some(rigid) = &mut self.rigid else { return };
+        let ideal = self.physics.thrusters.mode == ThrusterMode::Ideal;
+        if ideal && self.physics.law_has_memory() {
+            // Ideal jets: a law's memory moves at accepted step ends (and instants) only.
+            let env = crate::model::RigidBody::environment(&self.physics.model, &rigid.x);
+            self.physics.sample_law(&self.x, &env);
+        }
+        let (env, control) = rigid.refresh(&self.physics);
+        self.env = env;
+        self.applied = control.applied;
+        if ideal {
+            self.commanded = control.commanded;
+        }
+        self.counters.rhs_evaluations += 1;
+    }
+
+    #[inline(always)]
+    fn refresh_paper_rates(&mut self) {
         self.env = self.physics.model.environment(&self.x);
+        if self.physics.thrusters.mode == ThrusterMode::Ideal && self.physics.law_has_memory() {
+            // Ideal jets: a law's memory moves at accepted step ends (and instants) only.
+            self.physics.sample_law(&self.x, &self.env);
+        }
         let control = self.physics.control_at(&self.x, &self.env);
         self.rates = self.physics.model.rates(&self.x, &self.env, control.rates);
         self.applied = control.applied;
@@ -394,7 +490,7 @@ impl Sim {
         }
     }
 
-    /// Everything due at the current tick, in the order of MODEL.md section 7: pulses that
+    /// Everything due at the current tick, in the order of docs/model.md section 7: pulses that
     /// end, scheduled events, then the law is sampled, then jets start.
     fn process_instant<O: Observer + ?Sized>(&mut self, observer: &mut O) {
         self.jets.expire_pulses(self.t_ns);
@@ -404,7 +500,7 @@ impl Sim {
             self.apply_event(&action, observer);
         }
         if self.physics.thrusters.mode == ThrusterMode::Pulse && self.t_ns >= self.next_period_ns {
-            if self.physics.mode == ControlMode::Bellman {
+            if self.physics.law_in_command().is_some() {
                 self.sample_law_and_fire(observer);
             }
             let period_ns = self.scenario.control.period_ns;
@@ -451,7 +547,11 @@ impl Sim {
 
     /// Pulse mode, at a period start: the law's demand, modulated per channel.
     fn sample_law_and_fire<O: Observer + ?Sized>(&mut self, observer: &mut O) {
+        self.physics.sample_law(&self.x, &self.env);
         self.commanded = self.physics.demand(&self.x, &self.env);
+        if let Some(rigid) = &self.rigid {
+            self.commanded.transverse_n_m = rigid.gate(self.commanded.transverse_n_m, &self.env);
+        }
         let thrusters = self.physics.thrusters;
         for channel in Channel::ALL {
             let jets = &self.jets;
@@ -488,7 +588,7 @@ impl Sim {
             EventAction::StuckOn(jet) => Command::SetJetFault { jet: *jet, fault: JetFault::StuckOn },
             EventAction::Restore(jet) => Command::SetJetFault { jet: *jet, fault: JetFault::Nominal },
             EventAction::ControlOff => Command::SetControl(ControlMode::Off),
-            EventAction::ControlOn => Command::SetControl(ControlMode::Bellman),
+            EventAction::ControlOn => Command::SetControl(self.scenario_law()),
             EventAction::Set { key, value } => Command::Set { key: key.clone(), value: value.clone() },
         };
         let level = match action {
@@ -522,10 +622,10 @@ impl Sim {
             Command::SetControl(mode) => {
                 if *mode != self.physics.mode {
                     self.pulse.iter_mut().for_each(PulseChannel::reset_remainder);
-                    if *mode != ControlMode::Bellman {
+                    if mode.law().is_none() {
                         self.commanded = Torque::default();
                     }
-                    self.physics.mode = *mode;
+                    self.physics.set_mode(*mode, &self.scenario);
                     self.refresh_decay_rates();
                 }
             }
@@ -568,10 +668,23 @@ impl Sim {
 
     /// Takes over a changed scenario mid-run, keeping state, jets and tallies.
     fn adopt(&mut self, updated: Scenario) {
-        let mode = self.physics.mode;
+        // A new `control.law` takes command at this boundary; otherwise the mode stays.
+        let mut mode = self.physics.mode;
+        if updated.control.mode != self.scenario.control.mode {
+            mode = updated.control.mode;
+            if mode.law().is_none() {
+                self.commanded = Torque::default();
+            }
+            self.pulse.iter_mut().for_each(PulseChannel::reset_remainder);
+        }
         let faults = self.physics.faults;
-        self.physics = Physics::new(&updated, mode);
+        let previous = std::mem::replace(&mut self.physics, Physics::new(&updated, mode));
         self.physics.faults = faults;
+        self.physics.jet_torque = previous.jet_torque;
+        self.physics.law.inherit(&previous.law);
+        if let Some(rigid) = &mut self.rigid {
+            rigid.body = crate::model::RigidBody::new(&updated.model);
+        }
         self.refresh_decay_rates();
         if updated.integrator != self.scenario.integrator {
             let proposed_ns = match &self.stepper {
@@ -635,7 +748,7 @@ impl Sim {
     fn report_k_alpha_bound<O: Observer + ?Sized>(&mut self, observer: &mut O) {
         self.stats.k_alpha_bound_exceeded_ns = Some(self.t_ns);
         let text = format!(
-            "averaging assumption violated: k_alpha = {:.3} exceeds its bound {}",
+            "averaging assumption violated: k_alpha = {} exceeds its bound {}",
             self.env.k_alpha, self.scenario.k_alpha_bound
         );
         self.log(observer, Level::Warning, text);
@@ -648,7 +761,7 @@ impl Sim {
         let text = format!(
             "averaging assumption violated: phase rate {:.4} rad/s is below eps*K = {:.4} rad/s",
             self.physics.model.phase_rate_rad_s(&self.x).abs(),
-            self.decay_rate_limit_rad_s
+            self.decay_rate_limit_rad_s.unwrap_or(0.0)
         );
         self.log(observer, Level::Warning, text);
     }
@@ -664,27 +777,40 @@ impl Sim {
         self.log(observer, Level::Warning, text);
     }
 
-    fn compute_averaged_decay(physics: &Physics) -> [f64; 2] {
-        let (k_alpha, k_omega) = physics.active_gains();
-        [physics.model.epsilon * k_alpha, physics.model.epsilon * k_omega]
+    fn compute_averaged_decay(physics: &Physics) -> Option<[f64; 2]> {
+        let gains = physics.active_gains()?;
+        Some([physics.model.epsilon * gains.k_alpha, physics.model.epsilon * gains.k_omega])
     }
 
-    /// Re-derives the cached decay rates after the law or its parameters changed.
+    /// Re-derives the cached decay rates after the law or its parameters changed. A law
+    /// without gains ends the averaged prediction for the rest of the flight.
     fn refresh_decay_rates(&mut self) {
         self.decay_rate_limit_rad_s = Self::compute_decay_rate_limit(&self.physics);
         self.averaged_decay_per_s = Self::compute_averaged_decay(&self.physics);
+        if self.averaged_decay_per_s.is_none() {
+            self.averaged = None;
+        }
     }
 
-    /// ε·max(K_α, K_ω) while the law is in command: the controlled decay rate the phase
+    /// ε·max(K_α, K_ω) while a law is in command: the controlled decay rate the phase
     /// must outrun for averaging to hold.
-    fn compute_decay_rate_limit(physics: &Physics) -> f64 {
-        let (k_alpha, k_omega) = physics.active_gains();
-        physics.model.epsilon * k_alpha.max(k_omega)
+    fn compute_decay_rate_limit(physics: &Physics) -> Option<f64> {
+        let gains = physics.active_gains()?;
+        Some(physics.model.epsilon * gains.k_alpha.max(gains.k_omega))
+    }
+
+    /// The law the scenario names, which a `control_on` event restores (the paper's law
+    /// when the scenario's own is `off`).
+    fn scenario_law(&self) -> ControlMode {
+        match self.scenario.control.mode {
+            ControlMode::Law(kind) => ControlMode::Law(kind),
+            ControlMode::Off | ControlMode::Manual => ControlMode::BELLMAN,
+        }
     }
 
     #[inline]
     fn phase_rate_too_slow(&self) -> bool {
-        let limit = self.decay_rate_limit_rad_s;
+        let Some(limit) = self.decay_rate_limit_rad_s else { return false };
         limit > 0.0 && self.physics.model.phase_rate_rad_s(&self.x).abs() < limit
     }
 
@@ -701,8 +827,8 @@ impl Sim {
             state: self.x,
             env: self.env,
             phase_rate_rad_s: self.physics.model.phase_rate_rad_s(&self.x),
-            alpha_avg_rad: self.averaged.alpha_rad,
-            omega_x_avg_rad_s: self.averaged.omega_x_rad_s,
+            alpha_avg_rad: self.averaged.map(|a| a.alpha_rad),
+            omega_x_avg_rad_s: self.averaged.map(|a| a.omega_x_rad_s),
             jets_on: self.on_mask(),
             commanded: self.commanded,
             applied,
@@ -712,6 +838,7 @@ impl Sim {
             mach: self.physics.model.mach(&self.x),
             k_alpha_bound: self.scenario.k_alpha_bound,
             decay_limit_rad_s: self.decay_rate_limit_rad_s,
+            body: self.rigid.as_ref().map(RigidFlight::attitude),
         }
     }
 
@@ -766,6 +893,65 @@ impl Sim {
     fn log<O: Observer + ?Sized>(&mut self, observer: &mut O, level: Level, text: String) {
         observer.log(&LogEntry { t_ns: self.t_ns, level, text });
     }
+}
+
+#[cfg(test)]
+mod rigid_tests;
+/// A step's end: how long it was, where it ended, and whether it was cut back onto the end
+/// altitude.
+struct StepEnd<S> {
+    duration_ns: i64,
+    duration_s: f64,
+    state: S,
+    crossed: bool,
+}
+
+/// One step from `x0` (f(x0) = `f0`), cut back onto the end altitude (where `gap` is 0) to
+/// within [`CROSSING_TOLERANCE_M`] when it crosses it, with its counts: the part of a step
+/// both attitude models share.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn step_to_end<S: OdeState, D: Dynamics<S>>(
+    stepper: &mut Stepper,
+    counters: &mut Counters,
+    dynamics: &D,
+    t_ns: i64,
+    x0: &S,
+    f0: &S,
+    limit_ns: i64,
+    gap: impl Fn(&S) -> f64,
+) -> Result<StepEnd<S>, crate::integrate::StepError> {
+    let step =
+        stepper.step(dynamics, t_ns, x0, f0, limit_ns).inspect_err(|_| counters.rejected_steps += 1)?;
+    counters.steps += 1;
+    counters.rejected_steps += step.rejected;
+    counters.rhs_evaluations += step.rhs_evaluations;
+    let mut end = StepEnd {
+        duration_ns: step.duration_ns,
+        duration_s: step.duration_s,
+        state: step.state,
+        crossed: false,
+    };
+    if gap(&end.state) <= 0.0 {
+        let stepper = &*stepper;
+        let crossing = locate_crossing(
+            end.duration_ns,
+            gap(x0),
+            end.state,
+            gap(&end.state),
+            &gap,
+            |tau_ns| stepper.advance_exact(dynamics, x0, f0, tau_ns),
+            CROSSING_TOLERANCE_M,
+        );
+        counters.rhs_evaluations += crossing.rhs_evaluations;
+        end = StepEnd {
+            duration_ns: crossing.duration_ns,
+            duration_s: seconds(crossing.duration_ns),
+            state: crossing.state,
+            crossed: true,
+        };
+    }
+    Ok(end)
 }
 
 #[cfg(test)]

@@ -14,9 +14,10 @@ pub struct Sample {
     pub env: Environment,
     /// (1 − Ī_x)·ω_x.
     pub phase_rate_rad_s: f64,
-    /// The averaged closed loop beside the simulated motion (MODEL.md section 9).
-    pub alpha_avg_rad: f64,
-    pub omega_x_avg_rad_s: f64,
+    /// The averaged closed loop beside the simulated motion (docs/model.md section 9);
+    /// None under a law without linear gains.
+    pub alpha_avg_rad: Option<f64>,
+    pub omega_x_avg_rad_s: Option<f64>,
     pub jets_on: [bool; 4],
     /// The law's demand (pulse mode: held over the control period).
     pub commanded: Torque,
@@ -30,8 +31,12 @@ pub struct Sample {
     pub mach: f64,
     /// The bound on k_α in force.
     pub k_alpha_bound: f64,
-    /// ε·max(K) of the law in command (0 when it is not): the phase rate must exceed it.
-    pub decay_limit_rad_s: f64,
+    /// ε·max(K) of the law in command (0 when none is, None for a law without gains):
+    /// the phase rate must exceed it.
+    pub decay_limit_rad_s: Option<f64>,
+    /// The real orientation and body rates when the rigid body flies (None for the paper
+    /// model, whose attitude is only α, θ).
+    pub body: Option<super::BodyAttitude>,
 }
 
 impl Sample {

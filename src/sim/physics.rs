@@ -2,8 +2,8 @@
 //! contribution, from the jets (pulse mode) or the law itself (ideal mode).
 
 use crate::control::{
-    BellmanLaw, Channel, ControlLaw, ControlMode, JetBank, JetFault, JetId, Polarity, ThrusterMode, Torque,
-    rates_for, torque_for,
+    Channel, ControlMode, Demand, Gains, JetBank, JetFault, JetId, Law, LawKind, Plant, Polarity,
+    ThrusterMode, Torque, rates_for, torque_for,
 };
 use crate::model::{ControlRates, Environment, Model, State};
 use crate::scenario::{Scenario, Thrusters};
@@ -13,7 +13,8 @@ use crate::scenario::{Scenario, Thrusters};
 pub struct Physics {
     pub model: Model,
     pub thrusters: Thrusters,
-    pub law: BellmanLaw,
+    /// The law that commands the jets while `mode` is a law (the scenario's otherwise).
+    pub law: Law,
     pub mode: ControlMode,
     /// Pulse mode: the torque of the jets now firing.
     pub jet_torque: Torque,
@@ -22,6 +23,8 @@ pub struct Physics {
     pub faults: [JetFault; 4],
     /// 1/l_arm per channel (roll, transverse): ideal-mode torque to equivalent thrust.
     pub inverse_arms_per_m: [f64; 2],
+    /// F·l_arm per channel (roll, transverse): one jet's torque.
+    pub authority_n_m: [f64; 2],
 }
 
 /// The control at one state: what the law asks, what acts, and its effect on the rates.
@@ -34,10 +37,11 @@ pub struct ControlAt {
 
 impl Physics {
     pub fn new(scenario: &Scenario, mode: ControlMode) -> Self {
+        let kind = mode.law().or(scenario.control.mode.law()).unwrap_or(LawKind::Bellman);
         Self {
             model: scenario.model.clone(),
             thrusters: scenario.thrusters,
-            law: BellmanLaw::from_weights(&scenario.control.weights),
+            law: kind.build(&scenario.control.law_values),
             mode,
             jet_torque: Torque::default(),
             faults: [JetFault::Nominal; 4],
@@ -45,6 +49,51 @@ impl Physics {
                 1.0 / scenario.thrusters.roll.arm_m,
                 1.0 / scenario.thrusters.transverse.arm_m,
             ],
+            authority_n_m: [
+                scenario.thrusters.roll.authority_n_m(),
+                scenario.thrusters.transverse.authority_n_m(),
+            ],
+        }
+    }
+
+    /// What a law may know of the vehicle.
+    #[inline(always)]
+    pub fn plant(&self) -> Plant<'_> {
+        Plant { model: &self.model, authority_n_m: self.authority_n_m }
+    }
+
+    /// The law in command, if a law is.
+    #[inline(always)]
+    pub fn law_in_command(&self) -> Option<&Law> {
+        match self.mode {
+            ControlMode::Law(_) => Some(&self.law),
+            ControlMode::Off | ControlMode::Manual => None,
+        }
+    }
+
+    /// Puts `mode` in command; a newly chosen law starts with an empty memory.
+    pub fn set_mode(&mut self, mode: ControlMode, scenario: &Scenario) {
+        if let Some(kind) = mode.law()
+            && kind != self.law.kind()
+        {
+            self.law = kind.build(&scenario.control.law_values);
+        }
+        self.mode = mode;
+    }
+
+    /// Whether the law in command keeps a memory that must be sampled.
+    #[inline(always)]
+    pub fn law_has_memory(&self) -> bool {
+        matches!(self.mode, ControlMode::Law(_)) && self.law.has_memory()
+    }
+
+    /// Lets the law in command update its memory at a sampling instant (out of line: the
+    /// step's hot path only tests `law_has_memory`).
+    #[inline(never)]
+    pub fn sample_law(&mut self, x: &State, env: &Environment) {
+        if self.law_has_memory() {
+            let plant = Plant { model: &self.model, authority_n_m: self.authority_n_m };
+            self.law.sample(x, env, &plant);
         }
     }
 
@@ -72,11 +121,11 @@ impl Physics {
                 rates: rates_for(self.jet_torque, env, &self.model.vehicle),
             },
             ThrusterMode::Ideal => {
-                let commanded = self.demand(x, env);
-                if self.faults == [JetFault::Nominal; 4] && self.mode == ControlMode::Bellman {
+                let demand = self.law_in_command().map(|law| law.demand(x, env, &self.plant()));
+                let commanded = self.torque_of_demand(demand, env);
+                if let (Some(Demand::Signals(u)), true) = (demand, self.faults == [JetFault::Nominal; 4]) {
                     // The paper's idealisation: ε·u applied as it is (the same as mapping the
                     // demanded torque back through `rates_for`, without the round trip).
-                    let u = self.law.signals(x);
                     let epsilon = self.model.epsilon;
                     let rates =
                         ControlRates { roll_rad_s2: epsilon * u.u_omega, alpha_rad_s: epsilon * u.u_alpha };
@@ -89,13 +138,20 @@ impl Physics {
         }
     }
 
-    /// The law's torque demand at `x` (zero unless the Bellman law is in command).
+    /// The law's torque demand at `x` (zero unless a law is in command).
     #[inline]
     pub fn demand(&self, x: &State, env: &Environment) -> Torque {
-        if self.mode != ControlMode::Bellman {
-            return Torque::default();
+        let demand = self.law_in_command().map(|law| law.demand(x, env, &self.plant()));
+        self.torque_of_demand(demand, env)
+    }
+
+    #[inline(always)]
+    fn torque_of_demand(&self, demand: Option<Demand>, env: &Environment) -> Torque {
+        match demand {
+            None => Torque::default(),
+            Some(Demand::Signals(u)) => torque_for(u, self.model.epsilon, env, &self.model.vehicle),
+            Some(Demand::Torque(torque)) => torque,
         }
-        torque_for(self.law.signals(x), self.model.epsilon, env, &self.model.vehicle)
     }
 
     /// Ideal mode: the demand applied unlimited, except through a failed jet; stuck jets
@@ -134,8 +190,12 @@ impl Physics {
         torque
     }
 
-    /// K_α, K_ω while the law is in command, else 0 (for the averaged prediction).
-    pub fn active_gains(&self) -> (f64, f64) {
-        if self.mode == ControlMode::Bellman { (self.law.k_alpha, self.law.k_omega) } else { (0.0, 0.0) }
+    /// K_α, K_ω of the law in command; zero while none is (nothing decays); None for a
+    /// law without linear gains (the averaged prediction is then n/a).
+    pub fn active_gains(&self) -> Option<Gains> {
+        match self.law_in_command() {
+            Some(law) => law.gains(),
+            None => Some(Gains { k_alpha: 0.0, k_omega: 0.0 }),
+        }
     }
 }

@@ -1,4 +1,4 @@
-//! Running statistics of a flight for its summary (MODEL.md section 10): peaks, threshold
+//! Running statistics of a flight for its summary (docs/model.md section 10): peaks, threshold
 //! crossings ("convergence" and settle times) and when each averaging assumption failed.
 
 /// First time below a threshold, and the start of the current stretch below it.

@@ -1,11 +1,11 @@
-//! What a run reports at its end (MODEL.md section 10), as one serialisable record.
+//! What a run reports at its end (docs/model.md section 10), as one serialisable record.
 
 use std::collections::BTreeMap;
 
 use serde::Serialize;
 
 use super::{Sim, Status};
-use crate::control::JetId;
+use crate::control::{ControlMode, JetId, ThrusterMode};
 use crate::integrate::seconds;
 
 /// Why a run ended (a failed run is `Failed` with an error instead).
@@ -29,6 +29,65 @@ impl EndReason {
     }
 }
 
+/// How a run stands in its summary: ended with a reason, failed, or still running.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunEnd {
+    Parachute,
+    Ground,
+    TimeLimit,
+    Interrupted,
+    Failed,
+    Running,
+}
+
+impl RunEnd {
+    /// The name the JSON and the CSVs use (`time_limit`).
+    pub fn name(self) -> &'static str {
+        match self {
+            RunEnd::Parachute => "parachute",
+            RunEnd::Ground => "ground",
+            RunEnd::TimeLimit => "time_limit",
+            RunEnd::Interrupted => "interrupted",
+            RunEnd::Failed => "failed",
+            RunEnd::Running => "running",
+        }
+    }
+}
+
+impl RunEnd {
+    pub const ALL: [RunEnd; 6] = [
+        RunEnd::Parachute,
+        RunEnd::Ground,
+        RunEnd::TimeLimit,
+        RunEnd::Interrupted,
+        RunEnd::Failed,
+        RunEnd::Running,
+    ];
+
+    /// The end named `name` (as [`RunEnd::name`] spells it).
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|end| end.name() == name)
+    }
+}
+
+impl std::fmt::Display for RunEnd {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl From<EndReason> for RunEnd {
+    fn from(reason: EndReason) -> Self {
+        match reason {
+            EndReason::Parachute => RunEnd::Parachute,
+            EndReason::Ground => RunEnd::Ground,
+            EndReason::TimeLimit => RunEnd::TimeLimit,
+            EndReason::Interrupted => RunEnd::Interrupted,
+        }
+    }
+}
+
 /// One criterion at the end of the run.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Criterion {
@@ -39,8 +98,10 @@ pub struct Criterion {
 }
 
 impl Criterion {
+    /// A magnitude against its limit: the names say `|alpha|`, so the value is |x|.
     fn at_most(name: &'static str, value: f64, limit: f64) -> Self {
-        Self { name, value, limit, met: value.abs() <= limit }
+        let magnitude = value.abs();
+        Self { name, value: magnitude, limit, met: magnitude <= limit }
     }
 
     pub fn describe(&self) -> String {
@@ -49,7 +110,7 @@ impl Criterion {
     }
 }
 
-/// The parachute envelope that real decelerators need (MODEL.md section 10).
+/// The parachute envelope that real decelerators need (docs/model.md section 10).
 pub const DEPLOY_MACH_RANGE: (f64, f64) = (1.1, 2.2);
 pub const DEPLOY_DYNAMIC_PRESSURE_RANGE_PA: (f64, f64) = (250.0, 850.0);
 
@@ -57,8 +118,7 @@ pub const DEPLOY_DYNAMIC_PRESSURE_RANGE_PA: (f64, f64) = (250.0, 850.0);
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Summary {
     pub scenario: String,
-    /// "parachute", "ground", "time_limit", "interrupted" or "failed".
-    pub end_reason: String,
+    pub end_reason: RunEnd,
     pub error: Option<String>,
     pub end_time_s: f64,
     pub end_altitude_m: f64,
@@ -69,8 +129,9 @@ pub struct Summary {
     pub alpha_end_rad: f64,
     pub omega_x_end_rad_s: f64,
     pub theta_end_rad: f64,
-    pub alpha_avg_end_rad: f64,
-    pub omega_x_avg_end_rad_s: f64,
+    /// The averaged prediction at the end; None under a law without linear gains.
+    pub alpha_avg_end_rad: Option<f64>,
+    pub omega_x_avg_end_rad_s: Option<f64>,
     pub alpha_first_below_s: Option<f64>,
     pub omega_x_first_below_s: Option<f64>,
     pub alpha_settle_s: Option<f64>,
@@ -97,8 +158,12 @@ pub struct Summary {
     pub rejected_steps: u64,
     pub rhs_evaluations: u64,
     pub integrator: String,
-    pub thrusters: String,
-    pub control: String,
+    pub thrusters: ThrusterMode,
+    pub control: ControlMode,
+    /// `rigid_body` when the rigid-body attitude model flew (docs/model.md section 13); absent
+    /// for the paper model, whose JSON is as it always was.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub attitude_model: Option<&'static str>,
     pub criteria_met: bool,
     pub criteria: Vec<Criterion>,
     pub warnings: Vec<String>,
@@ -116,15 +181,9 @@ impl Summary {
         let stats = sim.stats();
         let counters = sim.counters();
         let (end_reason, error) = match sim.status() {
-            Status::Running => ("running".to_string(), None),
-            Status::Ended(reason) => (
-                serde_json::to_value(reason)
-                    .ok()
-                    .and_then(|v| v.as_str().map(str::to_string))
-                    .unwrap_or_default(),
-                None,
-            ),
-            Status::Failed(e) => ("failed".to_string(), Some(e.to_string())),
+            Status::Running => (RunEnd::Running, None),
+            Status::Ended(reason) => (RunEnd::from(*reason), None),
+            Status::Failed(e) => (RunEnd::Failed, Some(e.to_string())),
         };
         let mach_end = sim.physics().model.mach(x);
         let per_jet = |f: &dyn Fn(JetId) -> f64| -> BTreeMap<String, f64> {
@@ -146,8 +205,8 @@ impl Summary {
             alpha_end_rad: x.alpha_rad,
             omega_x_end_rad_s: x.roll_rate_rad_s,
             theta_end_rad: x.phase_rad,
-            alpha_avg_end_rad: sim.averaged().alpha_rad,
-            omega_x_avg_end_rad_s: sim.averaged().omega_x_rad_s,
+            alpha_avg_end_rad: sim.averaged().map(|a| a.alpha_rad),
+            omega_x_avg_end_rad_s: sim.averaged().map(|a| a.omega_x_rad_s),
             alpha_first_below_s: at_s(stats.alpha.first_below_ns),
             omega_x_first_below_s: at_s(stats.omega_x.first_below_ns),
             alpha_settle_s: at_s(stats.alpha.below_since_ns),
@@ -181,8 +240,12 @@ impl Summary {
             rejected_steps: counters.rejected_steps,
             rhs_evaluations: counters.rhs_evaluations,
             integrator: describe_integrator(sim),
-            thrusters: sim.scenario().thrusters.mode.name().to_string(),
-            control: sim.control_mode().name().to_string(),
+            thrusters: sim.scenario().thrusters.mode,
+            control: sim.control_mode(),
+            attitude_model: match sim.scenario().attitude.model {
+                crate::model::AttitudeModel::Paper => None,
+                model => Some(model.name()),
+            },
             criteria_met,
             criteria,
             warnings: Vec::new(),
@@ -240,11 +303,11 @@ fn warnings_of(s: &Summary, at_parachute: bool) -> Vec<String> {
             ));
         }
     }
-    match s.end_reason.as_str() {
-        "time_limit" => {
+    match s.end_reason {
+        RunEnd::TimeLimit => {
             warnings.push(format!("time limit reached at H = {:.0} m before the parachute", s.end_altitude_m))
         }
-        "ground" => warnings.push("the run reached the ground".to_string()),
+        RunEnd::Ground => warnings.push("the run reached the ground".to_string()),
         _ => {}
     }
     if let Some(t) = s.k_alpha_bound_exceeded_at_s {

@@ -25,7 +25,7 @@ fn first_below(memory: &MemoryRecorder, threshold: f64, value: impl Fn(&Sample) 
 fn paper_claim_ideal_law_brings_alpha_and_omega_below_001_within_80_s() {
     let (sim, _) = fly(&["thrusters.mode=ideal"]);
     let summary = sim.summary();
-    assert_eq!(summary.end_reason, "parachute");
+    assert_eq!(summary.end_reason, crate::sim::RunEnd::Parachute);
     let alpha = summary.alpha_first_below_s.expect("alpha converges");
     let omega = summary.omega_x_first_below_s.expect("omega_x converges");
     assert!(alpha < 80.0, "alpha first below 0.01 at {alpha} s");
@@ -36,18 +36,14 @@ fn paper_claim_ideal_law_brings_alpha_and_omega_below_001_within_80_s() {
 fn paper_claim_averaged_prediction_converges_sooner_than_the_simulated_motion() {
     let (sim, memory) = fly(&["thrusters.mode=ideal", "output.sample_every_s=0"]);
     let simulated = sim.summary().alpha_first_below_s.unwrap();
-    let averaged = first_below(&memory, 0.01, |s| s.alpha_avg_rad).unwrap();
+    let averaged = first_below(&memory, 0.01, |s| s.alpha_avg_rad.unwrap()).unwrap();
     assert!(averaged < simulated, "averaged {averaged} s vs simulated {simulated} s");
     // With a fixed step the running product equals the closed form α0·λ^n exactly (to rounding).
     let lambda = crate::analysis::lambda(4e-4, 200.0, 1e-3);
     for s in memory.samples.iter().step_by(997) {
         let closed = crate::analysis::closed_form(0.32, lambda, s.step);
-        assert!(
-            (s.alpha_avg_rad - closed).abs() <= 1e-12,
-            "step {}: {} vs {closed}",
-            s.step,
-            s.alpha_avg_rad
-        );
+        let averaged = s.alpha_avg_rad.unwrap();
+        assert!((averaged - closed).abs() <= 1e-12, "step {}: {averaged} vs {closed}", s.step);
     }
 }
 
@@ -59,7 +55,7 @@ fn paper_claim_without_the_law_alpha_is_not_reduced() {
     let over_first_80_s = memory.samples.iter().filter(|s| s.time_s() <= 80.0);
     let smallest = over_first_80_s.map(|s| s.state.alpha_rad).fold(f64::INFINITY, f64::min);
     assert!(smallest > 0.25, "alpha fell to {smallest} with no control");
-    assert_eq!(summary.alpha_avg_end_rad, 0.32, "the averaged loop has K = 0 without the law");
+    assert_eq!(summary.alpha_avg_end_rad, Some(0.32), "the averaged loop has K = 0 without the law");
     assert_eq!(summary.propellant_kg, 0.0);
 }
 
@@ -114,7 +110,7 @@ fn the_parachute_crossing_is_located_within_a_millimetre() {
     for sets in [vec![], vec!["integrator.method=variable"], vec!["integrator.step_s=0.01"]] {
         let (sim, _) = fly(&sets);
         let summary = sim.summary();
-        assert_eq!(summary.end_reason, "parachute", "{sets:?}");
+        assert_eq!(summary.end_reason, crate::sim::RunEnd::Parachute, "{sets:?}");
         assert!((summary.end_altitude_m - 10_000.0).abs() <= 1e-3, "{sets:?}: {}", summary.end_altitude_m);
     }
 }
@@ -122,7 +118,7 @@ fn the_parachute_crossing_is_located_within_a_millimetre() {
 #[test]
 fn a_failed_jet_never_fires_and_a_stuck_jet_fires_until_restored() {
     let mut s = scenario(&[]);
-    s.events = vec![
+    s.events = std::sync::Arc::new(vec![
         crate::scenario::Event {
             at_ns: ticks(20.0),
             action: EventAction::FailOff(JetId::RollMinus),
@@ -138,7 +134,7 @@ fn a_failed_jet_never_fires_and_a_stuck_jet_fires_until_restored() {
             action: EventAction::Restore(JetId::TransversePlus),
             file_index: 2,
         },
-    ];
+    ]);
     let mut sim = Sim::new(s);
     let mut memory = MemoryRecorder::default();
     sim.advance_to(ticks(20.0), &mut memory);
@@ -202,7 +198,7 @@ fn commands_take_effect_at_the_boundary_and_are_journaled() {
         value: toml::Value::Float(8.0),
     };
     sim.apply(set, &mut memory).unwrap();
-    assert_eq!(sim.scenario().control.weights.a_alpha, 8.0);
+    assert_eq!(sim.scenario().control.law_values.get("control.a_alpha"), 8.0);
     let frozen = Command::Set {
         key: crate::scenario::KeyPath::parse("entry.alpha_rad").unwrap(),
         value: toml::Value::Float(0.1),
@@ -240,4 +236,61 @@ fn a_diverging_run_fails_with_a_clear_error() {
         Status::Failed(e) => assert!(!e.to_string().is_empty()),
         other => panic!("expected a failure, got {other:?}"),
     }
+}
+
+#[test]
+fn the_deadband_law_flies_the_paper_case_with_nothing_else_set() {
+    let (sim, memory) = fly(&["control.law=deadband"]);
+    let summary = sim.summary();
+    assert_eq!(summary.end_reason, crate::sim::RunEnd::Parachute);
+    assert_eq!(summary.control, ControlMode::Law(crate::control::LawKind::Deadband));
+    assert!(summary.pulses.values().sum::<u64>() > 10, "{:?}", summary.pulses);
+    // No linear gains: no averaged prediction, no phase-rate check.
+    assert_eq!(summary.alpha_avg_end_rad, None);
+    assert_eq!(summary.phase_rate_too_slow_at_s, None);
+    assert!(memory.samples.iter().all(|s| s.alpha_avg_rad.is_none() && s.decay_limit_rad_s.is_none()));
+    // Its outer band is the settle threshold: α is brought inside it and kept near it.
+    assert!(summary.alpha_end_rad.abs() < 0.02, "alpha at deploy {}", summary.alpha_end_rad);
+}
+
+#[test]
+fn a_law_with_memory_fires_only_at_control_period_starts() {
+    let (sim, memory) = fly(&["control.law=deadband", "end.max_time_s=60"]);
+    let period_ns = sim.scenario().control.period_ns;
+    assert!(!memory.firings.is_empty());
+    for firing in &memory.firings {
+        assert_eq!(firing.t_ns % period_ns, 0, "a firing at {} ns", firing.t_ns);
+        // A firing trigger demands the full authority: the jet stays on the whole period.
+        assert_eq!(firing.duration_ns, Some(period_ns));
+    }
+}
+
+#[test]
+fn control_on_restores_the_scenarios_own_law() {
+    let events =
+        "events=[{time_s = 5.0, action = \"control_off\"}, {time_s = 10.0, action = \"control_on\"}]";
+    let (sim, memory) = fly(&["control.law=deadband", "end.max_time_s=30", events]);
+    assert_eq!(sim.control_mode(), ControlMode::Law(crate::control::LawKind::Deadband));
+    let between = memory.firings.iter().filter(|f| f.t_ns > ticks(5.0) && f.t_ns < ticks(10.0)).count();
+    assert_eq!(between, 0, "no firing while control is off");
+    assert!(memory.firings.iter().any(|f| f.t_ns >= ticks(10.0)), "the law fires again after control_on");
+}
+
+#[test]
+fn a_set_of_control_law_takes_command_at_its_instant() {
+    let off = "events=[{time_s = 20.0, action = \"set\", key = \"control.law\", value = \"off\"}]";
+    let (sim, memory) = fly(&["end.max_time_s=40", off]);
+    assert_eq!(sim.control_mode(), ControlMode::Off);
+    assert!(memory.firings.iter().any(|f| f.t_ns < ticks(20.0)));
+    assert!(memory.firings.iter().all(|f| f.t_ns < ticks(20.0)), "the Bellman law kept firing after the set");
+}
+
+#[test]
+fn criteria_report_magnitudes_under_their_absolute_value_names() {
+    let (sim, _) = fly(&["entry.roll_rate_rad_s=-0.2", "end.max_time_s=1"]);
+    let summary = sim.summary();
+    assert!(summary.omega_x_end_rad_s < 0.0);
+    let omega = summary.criteria.iter().find(|c| c.name == "|omega_x| rad/s").unwrap();
+    assert_eq!(omega.value, summary.omega_x_end_rad_s.abs());
+    assert!(summary.criteria.iter().all(|c| c.value >= 0.0));
 }

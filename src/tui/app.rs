@@ -2,7 +2,7 @@
 //! and may ask the loop for an [`Effect`] (a simulation command, a pause, a restart…).
 //! Pure: it reads the simulation but never steps it or does I/O.
 
-use crate::control::{ControlMode, JetId};
+use crate::control::{JetId, Parameter};
 use crate::integrate::{Method, ticks};
 use crate::scenario::{KeyPath, Override};
 use crate::sim::{Command, Sim};
@@ -92,10 +92,13 @@ pub enum Prompt {
     Set(String),
 }
 
-/// The law's weights, in the order `w` selects them.
-pub const WEIGHTS: [&str; 4] = ["a_alpha", "b_alpha", "a_omega", "b_omega"];
+/// The parameters `w` cycles through and `{`/`}` halve and double: those of the law in
+/// command (or of the law `c` would put back in command while control is off or manual).
+pub fn tuned_parameters(sim: &Sim) -> &'static [Parameter] {
+    sim.physics().law.kind().parameters()
+}
 
-/// UI state only; the flight lives in the simulation and the `Flight` observer.
+/// UI state only; the flight lives in the simulation and the `History` observer.
 #[derive(Clone, Debug, PartialEq)]
 pub struct App {
     pub help: bool,
@@ -167,7 +170,10 @@ impl App {
                 let finer = action == Action::Finer;
                 match scenario.integrator.method {
                     Method::Variable => {
-                        let rtol = scenario.integrator.tolerance.rtol * if finer { 0.1 } else { 10.0 };
+                        // On the decade grid (1e-5, 1e-6…), so repeated presses do not drift.
+                        let decade = scenario.integrator.tolerance.rtol.log10().round() as i32;
+                        let exponent = if finer { decade - 1 } else { decade + 1 };
+                        let rtol = format!("1e{exponent}").parse::<f64>().unwrap_or(1e-6);
                         set("integrator.rtol", toml::Value::Float(rtol))
                     }
                     Method::Fixed | Method::Rk4 => {
@@ -177,14 +183,7 @@ impl App {
                     }
                 }
             }
-            Action::CycleControl => {
-                let next = match sim.control_mode() {
-                    ControlMode::Bellman => ControlMode::Off,
-                    ControlMode::Off => ControlMode::Manual,
-                    ControlMode::Manual => ControlMode::Bellman,
-                };
-                Some(Effect::Sim(Command::SetControl(next)))
-            }
+            Action::CycleControl => Some(Effect::Sim(Command::SetControl(sim.control_mode().next()))),
             Action::Fire(jet) => {
                 Some(Effect::Sim(Command::Fire { jet, duration_ns: ticks(f64::from(self.pulse_ms) * 1e-3) }))
             }
@@ -197,15 +196,14 @@ impl App {
             Action::StickJet => self.fault(crate::control::JetFault::StuckOn),
             Action::RestoreJet => self.fault(crate::control::JetFault::Nominal),
             Action::NextWeight => {
-                self.selected_weight = (self.selected_weight + 1) % WEIGHTS.len();
+                self.selected_weight = (self.selected_weight + 1) % tuned_parameters(sim).len().max(1);
                 None
             }
             Action::WeightUp | Action::WeightDown => {
-                let name = WEIGHTS[self.selected_weight];
-                let w = &scenario.control.weights;
-                let value = [w.a_alpha, w.b_alpha, w.a_omega, w.b_omega][self.selected_weight];
+                let parameter = self.selected_parameter(sim)?;
+                let value = scenario.control.law_values.get(parameter.key);
                 let factor = if action == Action::WeightUp { 2.0 } else { 0.5 };
-                set(&format!("control.{name}"), toml::Value::Float(value * factor))
+                set(parameter.key, toml::Value::Float(value * factor))
             }
             Action::LongerPulse => {
                 self.pulse_ms = (self.pulse_ms * 2).min(2000);
@@ -243,7 +241,11 @@ impl App {
                 self.replaying = false;
                 Some(Effect::TakeOver)
             }
-            Action::TakeOver => None,
+            Action::TakeOver => {
+                self.status =
+                    Some("t takes over from a replayed journal; this flight is not a replay".into());
+                None
+            }
             Action::Quit => {
                 self.quitting = true;
                 Some(Effect::Quit)
@@ -252,6 +254,12 @@ impl App {
                 None
             }
         }
+    }
+
+    /// The parameter `{`/`}` act on.
+    pub fn selected_parameter(&self, sim: &Sim) -> Option<&'static Parameter> {
+        let parameters = tuned_parameters(sim);
+        parameters.get(self.selected_weight % parameters.len().max(1))
     }
 
     fn fault(&self, fault: crate::control::JetFault) -> Option<Effect> {
@@ -282,7 +290,7 @@ impl App {
                 Prompt::Set(text) => match Override::parse(text.trim()) {
                     Ok(o) => Some(Effect::Sim(Command::Set { key: o.path, value: o.value })),
                     Err(e) => {
-                        self.status = Some(e);
+                        self.status = Some(e.to_string());
                         None
                     }
                 },
@@ -301,6 +309,7 @@ impl App {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::control::ControlMode;
     use crate::control::JetFault;
 
     fn sim() -> Sim {
@@ -331,7 +340,8 @@ mod tests {
     #[test]
     fn control_cycles_through_its_modes() {
         let (mut app, mut sim) = (App::default(), sim());
-        for expected in [ControlMode::Off, ControlMode::Manual, ControlMode::Bellman] {
+        let deadband = ControlMode::Law(crate::control::LawKind::Deadband);
+        for expected in [deadband, ControlMode::Off, ControlMode::Manual, ControlMode::BELLMAN] {
             let effect = app.update(Action::CycleControl, &sim);
             assert_eq!(effect, Some(Effect::Sim(Command::SetControl(expected))));
             sim.apply(Command::SetControl(expected), &mut ()).unwrap();
@@ -411,8 +421,35 @@ mod tests {
     fn take_over_only_means_something_during_a_replay() {
         let (mut app, sim) = (App::default(), sim());
         assert_eq!(app.update(Action::TakeOver, &sim), None);
+        assert!(
+            app.status.as_deref().is_some_and(|s| s.contains("not a replay")),
+            "t says why it did nothing"
+        );
         app.replaying = true;
         assert_eq!(app.update(Action::TakeOver, &sim), Some(Effect::TakeOver));
         assert!(!app.replaying);
+    }
+
+    #[test]
+    fn the_tolerance_moves_on_the_decade_grid() {
+        let (mut app, mut sim) = (App::default(), sim());
+        sim.apply(
+            Command::Set { key: KeyPath::parse("integrator.method").unwrap(), value: "variable".into() },
+            &mut (),
+        )
+        .unwrap();
+        for expected in [1e-7, 1e-8, 1e-9] {
+            let Some(Effect::Sim(command)) = app.update(Action::Finer, &sim) else { panic!("a set") };
+            assert_eq!(
+                command,
+                Command::Set { key: KeyPath::parse("integrator.rtol").unwrap(), value: expected.into() }
+            );
+            sim.apply(command, &mut ()).unwrap();
+        }
+        for _ in 0..3 {
+            let Some(Effect::Sim(command)) = app.update(Action::Coarser, &sim) else { panic!("a set") };
+            sim.apply(command, &mut ()).unwrap();
+        }
+        assert_eq!(sim.scenario().integrator.tolerance.rtol, 1e-6, "back exactly, no 9.999999999999999e-7");
     }
 }

@@ -6,16 +6,16 @@ use ratatui::backend::TestBackend;
 use ratatui::style::Color;
 
 use super::app::{Action, App, Effect, Window};
-use super::flight::Flight;
+use super::history::History;
 use super::view::{self, Pace, Screen, Theme};
 use crate::integrate::ticks;
 use crate::scenario::{Override, load};
 use crate::sim::Sim;
 
-fn flown_to(seconds: f64, sets: &[&str]) -> (Sim, Flight) {
+fn flown_to(seconds: f64, sets: &[&str]) -> (Sim, History) {
     let overrides: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
     let mut sim = Sim::new(load("bakry2022", &overrides).unwrap());
-    let mut flight = Flight::default();
+    let mut flight = History::default();
     sim.advance_to(ticks(seconds), &mut flight);
     (sim, flight)
 }
@@ -25,7 +25,7 @@ fn render(
     height: u16,
     app: &App,
     sim: &Sim,
-    flight: &Flight,
+    flight: &History,
     theme: Theme,
 ) -> Terminal<TestBackend> {
     let mut terminal = Terminal::new(TestBackend::new(width, height)).unwrap();
@@ -92,5 +92,20 @@ fn small_and_odd_sizes_draw_without_panicking() {
     for (w, h) in [(80, 24), (81, 25), (100, 30), (60, 15), (20, 8), (1, 1), (300, 90)] {
         render(w, h, &App::default(), &sim, &flight, COLOR);
         render(w, h, &App { help: true, ..App::default() }, &sim, &flight, COLOR);
+    }
+}
+
+#[test]
+fn a_stuck_transverse_jet_reads_apart_from_its_name() {
+    let (mut sim, mut flight) = flown_to(5.0, &[]);
+    let stuck = crate::sim::Command::SetJetFault {
+        jet: crate::control::JetId::TransversePlus,
+        fault: crate::control::JetFault::StuckOn,
+    };
+    sim.apply(stuck, &mut flight).unwrap();
+    for (width, height) in [(80, 24), (160, 48)] {
+        let terminal = render(width, height, &App::default(), &sim, &flight, COLOR);
+        let text: String = terminal.backend().buffer().content().iter().map(|c| c.symbol()).collect();
+        assert!(text.contains("transverse+ STCK"), "at {width}x{height}");
     }
 }

@@ -9,8 +9,8 @@ use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Block, Chart, Clear, Dataset, GraphType, LegendPosition, Paragraph, Wrap};
 
-use super::app::{App, Prompt, WEIGHTS, Window};
-use super::flight::{Flight, Point};
+use super::app::{App, Prompt, Window};
+use super::history::{History, Point};
 use super::input::KEYS;
 use crate::control::{JetFault, JetId, ThrusterMode};
 use crate::integrate::{Method, seconds};
@@ -61,7 +61,7 @@ pub struct Pace {
 pub struct Screen<'a> {
     pub app: &'a App,
     pub sim: &'a Sim,
-    pub flight: &'a Flight,
+    pub flight: &'a History,
     /// The recording's path, or why there is none.
     pub recording: &'a str,
     pub pace: Pace,
@@ -161,15 +161,22 @@ fn draw_header(frame: &mut Frame, area: Rect, s: &Screen) {
         )),
         pace,
     ]);
-    let w = &sim.scenario().control.weights;
-    let weight = [w.a_alpha, w.b_alpha, w.a_omega, w.b_omega][s.app.selected_weight];
-    let control = match sim.control_mode() {
-        crate::control::ControlMode::Manual => format!("manual, {} ms pulses", s.app.pulse_ms),
-        mode => format!("{} {}={weight}", mode.name(), WEIGHTS[s.app.selected_weight]),
+    let control = match (sim.control_mode(), s.app.selected_parameter(sim)) {
+        (crate::control::ControlMode::Manual, _) => format!("manual, {} ms pulses", s.app.pulse_ms),
+        (mode, Some(parameter)) => format!(
+            "{} {}={}",
+            mode.name(),
+            parameter.short_name(),
+            sim.scenario().control.law_values.get(parameter.key)
+        ),
+        (mode, None) => mode.name().to_string(),
     };
     let replay = if s.app.replaying { "  REPLAY (t: take over)" } else { "" };
+    // Which attitude model is flying, always: a rehearsal on the truth model must not be
+    // mistaken for one on the paper's.
+    let attitude = format!(" | attitude {}", sim.scenario().attitude.model.name());
     let line2 = Line::from(format!(
-        " {} | control {} | {} jets | rec {}{replay}",
+        " {}{attitude} | control {} | {} jets | rec {}{replay}",
         integrator_label(sim),
         control,
         sim.scenario().thrusters.mode.name(),
@@ -207,7 +214,8 @@ fn draw_charts(frame: &mut Frame, area: Rect, s: &Screen) {
     let visible: Vec<&Point> = s.flight.history.iter().filter(|p| p.time_s >= t0 && p.time_s <= t1).collect();
     let [altitude, alpha, omega] = Layout::vertical([Constraint::Ratio(1, 3); 3]).areas(area);
     let series = |f: fn(&Point) -> f64, scale: f64| -> Vec<(f64, f64)> {
-        visible.iter().map(|p| (p.time_s, f(p) * scale)).collect()
+        // NaN marks a value that does not exist (the averaged prediction of a gainless law).
+        visible.iter().filter(|p| !f(p).is_nan()).map(|p| (p.time_s, f(p) * scale)).collect()
     };
     let span = window_label(s.app.window);
     let title = format!("altitude km, {span} ({t0:.0}-{t1:.0} s)");
@@ -296,7 +304,7 @@ fn draw_readouts(frame: &mut Frame, area: Rect, s: &Screen) {
     let bound = sim.scenario().k_alpha_bound;
     let k_style = if env.k_alpha > bound { s.theme.fg(Color::Red) } else { Style::default() };
     let phase_slow =
-        sample.decay_limit_rad_s > 0.0 && sample.phase_rate_rad_s.abs() < sample.decay_limit_rad_s;
+        sample.decay_limit_rad_s.is_some_and(|limit| limit > 0.0 && sample.phase_rate_rad_s.abs() < limit);
     let phase_style = if phase_slow { s.theme.fg(Color::Red) } else { Style::default() };
     let flag = if sample.averaging_violated {
         Span::styled("averaging assumption VIOLATED", s.theme.fg(Color::Red).add_modifier(Modifier::BOLD))
@@ -305,7 +313,8 @@ fn draw_readouts(frame: &mut Frame, area: Rect, s: &Screen) {
     };
     let (v, q, mach, alpha, omega) =
         (x.velocity_m_s, env.dynamic_pressure_pa, sample.mach, x.alpha_rad, x.roll_rate_rad_s);
-    let (phase, limit) = (sample.phase_rate_rad_s.abs(), sample.decay_limit_rad_s);
+    let phase = sample.phase_rate_rad_s.abs();
+    let limit = sample.decay_limit_rad_s.map_or_else(|| "n/a".to_string(), |l| format!("{l:.4}"));
     // Short labels where the column is narrow (80 columns).
     let lines = if area.width >= 42 {
         vec![
@@ -315,7 +324,7 @@ fn draw_readouts(frame: &mut Frame, area: Rect, s: &Screen) {
                 format!("k_alpha {:.3} (bound {bound})  k_omega {:.2e}", env.k_alpha, env.k_omega),
                 k_style,
             )),
-            Line::from(Span::styled(format!("phase rate {phase:.4} vs eps*K {limit:.4} rad/s"), phase_style)),
+            Line::from(Span::styled(format!("phase rate {phase:.4} vs eps*K {limit} rad/s"), phase_style)),
             Line::from(flag),
         ]
     } else {
@@ -326,7 +335,7 @@ fn draw_readouts(frame: &mut Frame, area: Rect, s: &Screen) {
                 format!("k_a {:.3}/{bound} k_w {:.1e}", env.k_alpha, env.k_omega),
                 k_style,
             )),
-            Line::from(Span::styled(format!("phase {phase:.4} eps*K {limit:.4}"), phase_style)),
+            Line::from(Span::styled(format!("phase {phase:.4} eps*K {limit}"), phase_style)),
             Line::from(flag),
         ]
     };
@@ -341,10 +350,11 @@ fn draw_jets(frame: &mut Frame, area: Rect, s: &Screen) {
         let state = sim.jets().get(jet);
         let on = on_mask[jet.index()];
         let marker = match state.fault {
-            JetFault::FailedOff => Span::styled("FAIL", s.theme.fg(Color::Red).add_modifier(Modifier::BOLD)),
-            JetFault::StuckOn => Span::styled("STCK", s.theme.fg(Color::Red).add_modifier(Modifier::BOLD)),
-            JetFault::Nominal if on => Span::styled(" ON ", s.theme.highlight(Color::Yellow)),
-            JetFault::Nominal => Span::raw(" -- "),
+            // Five columns each, starting with a space: `transverse+` fills its name column.
+            JetFault::FailedOff => Span::styled(" FAIL", s.theme.fg(Color::Red).add_modifier(Modifier::BOLD)),
+            JetFault::StuckOn => Span::styled(" STCK", s.theme.fg(Color::Red).add_modifier(Modifier::BOLD)),
+            JetFault::Nominal if on => Span::styled(" ON  ", s.theme.highlight(Color::Yellow)),
+            JetFault::Nominal => Span::raw(" --  "),
         };
         let name_style = if jet == s.app.selected_jet {
             Style::default().add_modifier(Modifier::REVERSED)
@@ -360,7 +370,7 @@ fn draw_jets(frame: &mut Frame, area: Rect, s: &Screen) {
                 sim.propellant_kg_of(jet)
             )
         } else {
-            format!(" {:>5}p {:>6.1}s", state.pulses, seconds(state.on_ns))
+            format!(" {:>4}p{:>6.1}s", state.pulses, seconds(state.on_ns))
         };
         lines.push(Line::from(vec![
             Span::styled(format!("{:<11}", jet.name()), name_style),
@@ -387,18 +397,20 @@ fn draw_strip(frame: &mut Frame, area: Rect, s: &Screen) {
     lines.extend(JetId::ALL.iter().map(|&jet| {
         Line::from(vec![
             Span::raw(format!(" {:<12}", jet.name())),
-            Span::styled(strip(s.flight, jet, (t0, t1), width), s.theme.fg(Color::Yellow)),
+            Span::styled(strip(s.flight, jet, (t0, t1), width, s.sim.time_s()), s.theme.fg(Color::Yellow)),
         ])
     }));
     frame.render_widget(Paragraph::new(lines), area);
 }
 
 /// One character per time bucket: full where the jet fired in it.
-fn strip(flight: &Flight, jet: JetId, (t0, t1): (f64, f64), width: usize) -> String {
+/// One jet's firings over the window as `|` (on) and `.` (off), drawn up to `now_s` only: a
+/// jet still on has not fired into the future.
+fn strip(flight: &History, jet: JetId, (t0, t1): (f64, f64), width: usize, now_s: f64) -> String {
     let mut cells = vec![false; width];
     let bucket = (t1 - t0) / width as f64;
     for interval in flight.strip(jet).iter().rev() {
-        let end = interval.end_s.unwrap_or(t1);
+        let end = interval.end_s.unwrap_or(now_s).min(now_s);
         if end < t0 {
             break;
         }
@@ -498,7 +510,7 @@ fn draw_outcome(frame: &mut Frame, s: &Screen) {
     let mut lines = vec![
         Line::from(format!(
             " {} at t = {:.3} s, H = {:.1} m",
-            summary.end_reason.replace('_', " "),
+            summary.end_reason.name().replace('_', " "),
             summary.end_time_s,
             summary.end_altitude_m
         )),
@@ -532,4 +544,20 @@ fn draw_outcome(frame: &mut Frame, s: &Screen) {
             .block(Block::bordered().title("outcome")),
         area,
     );
+}
+
+#[cfg(test)]
+mod strip_tests {
+    use super::*;
+
+    #[test]
+    fn a_jet_still_on_is_drawn_up_to_now_not_to_the_window_edge() {
+        let mut flight = History::default();
+        flight.strips[JetId::RollPlus.index()]
+            .push(super::super::history::Interval { start_s: 5.0, end_s: None });
+        let text = strip(&flight, JetId::RollPlus, (0.0, 60.0), 60, 10.0);
+        assert_eq!(&text[..5], ".....");
+        assert_eq!(&text[5..11], "||||||");
+        assert!(text[11..].chars().all(|c| c == '.'), "{text}");
+    }
 }

@@ -67,6 +67,7 @@ pub struct Point {
     pub time_s: f64,
     pub altitude_m: f64,
     pub alpha_rad: f64,
+    /// NaN where the averaged prediction does not exist (a law without gains).
     pub alpha_avg_rad: f64,
     pub omega_x_rad_s: f64,
     pub omega_x_avg_rad_s: f64,
@@ -89,7 +90,7 @@ pub struct LogLine {
 
 /// The console's copy of a flight.
 #[derive(Clone, Debug)]
-pub struct Flight {
+pub struct History {
     pub history: Ring<Point>,
     pub strips: [Ring<Interval>; 4],
     pub log: Ring<LogLine>,
@@ -99,7 +100,7 @@ pub struct Flight {
     last_point_ns: Option<i64>,
 }
 
-impl Default for Flight {
+impl Default for History {
     fn default() -> Self {
         Self {
             history: Ring::new(HISTORY_POINTS),
@@ -111,7 +112,7 @@ impl Default for Flight {
     }
 }
 
-impl Flight {
+impl History {
     /// A console message (not from the simulation) in the log.
     pub fn note(&mut self, time_s: f64, level: Level, text: impl Into<String>) {
         self.log.push(LogLine { time_s, level, text: text.into() });
@@ -122,7 +123,7 @@ impl Flight {
     }
 }
 
-impl Observer for Flight {
+impl Observer for History {
     fn sample(&mut self, sample: &Sample) {
         self.latest = Some(*sample);
         let time_s = sample.time_s();
@@ -135,9 +136,9 @@ impl Observer for Flight {
                 time_s,
                 altitude_m: x.altitude_m,
                 alpha_rad: x.alpha_rad,
-                alpha_avg_rad: sample.alpha_avg_rad,
+                alpha_avg_rad: sample.alpha_avg_rad.unwrap_or(f64::NAN),
                 omega_x_rad_s: x.roll_rate_rad_s,
-                omega_x_avg_rad_s: sample.omega_x_avg_rad_s,
+                omega_x_avg_rad_s: sample.omega_x_avg_rad_s.unwrap_or(f64::NAN),
             });
         }
     }
@@ -173,7 +174,7 @@ mod tests {
 
     #[test]
     fn edges_become_intervals() {
-        let mut flight = Flight::default();
+        let mut flight = History::default();
         flight.jet_edge(&JetEdge { t_ns: 1_000_000_000, jet: JetId::RollMinus, on: true });
         flight.jet_edge(&JetEdge { t_ns: 1_050_000_000, jet: JetId::RollMinus, on: false });
         flight.jet_edge(&JetEdge { t_ns: 2_000_000_000, jet: JetId::RollMinus, on: true });
@@ -191,7 +192,7 @@ mod tests {
             &[crate::scenario::Override::parse("output.sample_every_s=0").unwrap()],
         )
         .unwrap();
-        let mut flight = Flight::default();
+        let mut flight = History::default();
         crate::sim::Sim::new(scenario).run(&mut flight);
         assert!(flight.history.len() <= HISTORY_POINTS);
         // 156 s at one point per 0.05 s.

@@ -1,0 +1,81 @@
+//! The top of the program: dispatches each subcommand to its front end, building the
+//! front ends' option structs from the command line once. The only module that knows
+//! `cli`, `run` and `tui` together.
+
+use std::io::IsTerminal;
+
+use crate::cli::{Cli, Command, RunArgs};
+use crate::run::{campaign, check, compare, compare_models, headless, report, summarize, sweep};
+use crate::session::options::{CampaignOptions, OutputOptions, SweepOptions};
+use crate::session::{Failure, Outcome, campaign_case, load_journal, load_scenario, print, say};
+
+/// Runs the command line; the outcome or the failure carries the exit code.
+pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
+    match cli.command {
+        None => console(&RunArgs::default()),
+        Some(Command::Run(args)) => console(&args),
+        Some(Command::Sim(args)) => {
+            let mut scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
+            if let Some(index) = args.run_index {
+                scenario = campaign_case(&scenario, args.seed, index, args.output.quiet)?;
+            }
+            headless::run(scenario, &OutputOptions::from(&args.output))
+        }
+        Some(Command::Check(args)) => {
+            let scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
+            print(&check::describe(&scenario))?;
+            Ok(Outcome::Done)
+        }
+        Some(Command::Compare(args)) => {
+            let scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
+            if args.models {
+                compare_models::run(&scenario, args.json, args.csv.as_deref())
+            } else {
+                compare::run(&scenario, args.json)
+            }
+        }
+        Some(Command::Replay(args)) => {
+            let (scenario, replayer) = load_journal(&args.journal)?;
+            headless::replay(scenario, replayer, &OutputOptions::from(&args.output))
+        }
+        Some(Command::Mc(args)) => {
+            let scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
+            campaign::run(scenario, &CampaignOptions::from(&args))
+        }
+        Some(Command::Sweep(args)) => {
+            let scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
+            sweep::run(scenario, &SweepOptions::from(&args))
+        }
+        Some(Command::Summarize(args)) => {
+            summarize::run(&summarize::SummarizeOptions { csvs: args.csvs.clone(), json: args.json })
+        }
+        Some(Command::Scenarios) => {
+            print(&report::scenario_list())?;
+            Ok(Outcome::Done)
+        }
+    }
+}
+
+/// `descent` / `descent run`: the console, or the same flight headless when stdout is not a
+/// terminal.
+fn console(args: &RunArgs) -> Result<Outcome, Failure> {
+    let output = OutputOptions::from(&args.output);
+    let (scenario, replayer) = match &args.replay {
+        Some(journal) => {
+            let (scenario, replayer) = load_journal(journal)?;
+            (scenario, Some(replayer))
+        }
+        None => {
+            let name = args.scenario.as_deref().unwrap_or(crate::scenario::builtin::DEFAULT);
+            (load_scenario(name, &args.set)?, None)
+        }
+    };
+    if !std::io::stdout().is_terminal() {
+        say("stdout is not a terminal, so the console cannot open; running headless instead");
+        return match replayer {
+            Some(replayer) => headless::replay(scenario, replayer, &output),
+            None => headless::run(scenario, &output),
+        };
+    }
+    crate::tui::run(scenario, replayer, &output)
+}

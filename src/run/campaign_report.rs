@@ -1,0 +1,238 @@
+//! The summary of a campaign from its per-run rows: the pass rate with its 95 % Wilson
+//! interval, the end reasons, percentiles, the worst runs and the command that flies the
+//! worst alone. `descent mc` (from the runs it flew) and `descent summarize` (from CSVs)
+//! print it through the same functions, so their lines are the same.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+use serde::Serialize;
+
+use crate::analysis::stats::{Z_95, percentile, wilson_interval};
+use crate::control::{JetFault, JetId};
+use crate::sim::RunEnd;
+
+/// What a run ended with, as the campaign keeps it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RowOutcome {
+    pub end_reason: RunEnd,
+    pub criteria_met: bool,
+    pub end_time_s: f64,
+    pub alpha_end_rad: f64,
+    pub omega_x_end_rad_s: f64,
+    pub alpha_settle_s: Option<f64>,
+    pub omega_x_settle_s: Option<f64>,
+    pub alpha_first_below_s: Option<f64>,
+    pub propellant_kg: f64,
+}
+
+/// Why a run has no outcome: its draw gave no valid scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, thiserror::Error)]
+#[error("{0}")]
+pub struct InvalidDraw(pub String);
+
+/// One run of a campaign.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunRow {
+    pub run_index: u64,
+    pub run_seed: u64,
+    pub failures: Vec<(JetId, JetFault, f64)>,
+    /// The outcome, or why the run has none (its draw was invalid).
+    pub outcome: Result<RowOutcome, InvalidDraw>,
+}
+
+impl RunRow {
+    pub fn passed(&self) -> bool {
+        self.outcome.as_ref().is_ok_and(|o| o.criteria_met)
+    }
+
+    /// How far past the criteria the run ended: the larger of |α|/α_max and |ω_x|/ω_max
+    /// (infinite for a run without an outcome or that did not reach the parachute).
+    pub fn badness(&self, limits: Limits) -> f64 {
+        let Ok(o) = &self.outcome else { return f64::INFINITY };
+        if o.end_reason != RunEnd::Parachute {
+            return f64::INFINITY;
+        }
+        let ratio = |value: f64, limit: f64| if limit > 0.0 { value.abs() / limit } else { value.abs() };
+        ratio(o.alpha_end_rad, limits.alpha_max_rad).max(ratio(o.omega_x_end_rad_s, limits.omega_x_max_rad_s))
+    }
+}
+
+/// The deploy criteria the worst runs are ranked against.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limits {
+    pub alpha_max_rad: f64,
+    pub omega_x_max_rad_s: f64,
+}
+
+/// What identifies a campaign in its summary.
+#[derive(Clone, Debug)]
+pub struct CampaignId {
+    /// The scenario's name.
+    pub name: String,
+    /// The scenario argument with its `--set`s, as `descent sim` takes it.
+    pub argument: String,
+    pub seed: u64,
+    pub planned_runs: u64,
+    pub dispersed_keys: usize,
+    pub jets_with_failures: usize,
+    pub limits: Limits,
+}
+
+/// The first line: which campaign, how many of its runs.
+pub fn header(id: &CampaignId, runs: usize, shard: &str) -> String {
+    format!(
+        "campaign {}: {runs} of {} runs (seed {}{shard}), {} dispersed keys, {} jets with failure chances\n",
+        id.name, id.planned_runs, id.seed, id.dispersed_keys, id.jets_with_failures
+    )
+}
+
+/// The worst runs first (ties by run index).
+fn worst_first(rows: &[RunRow], limits: Limits) -> Vec<&RunRow> {
+    let mut worst: Vec<&RunRow> = rows.iter().collect();
+    worst.sort_by(|a, b| b.badness(limits).total_cmp(&a.badness(limits)).then(a.run_index.cmp(&b.run_index)));
+    worst
+}
+
+/// The quantities the percentile table lists, and how each is read from an outcome.
+type Pick = fn(&RowOutcome) -> Option<f64>;
+const COLUMNS: [(&str, Pick); 6] = [
+    ("|alpha| at deploy (rad)", |o| (o.end_reason == RunEnd::Parachute).then_some(o.alpha_end_rad.abs())),
+    ("|omega_x| at deploy (rad/s)", |o| {
+        (o.end_reason == RunEnd::Parachute).then_some(o.omega_x_end_rad_s.abs())
+    }),
+    ("alpha settle time (s)", |o| o.alpha_settle_s),
+    ("omega_x settle time (s)", |o| o.omega_x_settle_s),
+    ("alpha first below (s)", |o| o.alpha_first_below_s),
+    ("propellant (kg)", |o| Some(o.propellant_kg)),
+];
+
+fn sorted_values(rows: &[RunRow], pick: Pick) -> Vec<f64> {
+    let mut values: Vec<f64> = rows.iter().filter_map(|r| r.outcome.as_ref().ok().and_then(pick)).collect();
+    values.sort_by(f64::total_cmp);
+    values
+}
+
+fn end_reasons(rows: &[RunRow]) -> BTreeMap<String, u64> {
+    let mut reasons = BTreeMap::<String, u64>::new();
+    for r in rows {
+        let reason = r.outcome.as_ref().map_or("invalid draw".to_string(), |o| o.end_reason.to_string());
+        *reasons.entry(reason).or_default() += 1;
+    }
+    reasons
+}
+
+fn failures_text(failures: &[(JetId, JetFault, f64)]) -> String {
+    let list: Vec<String> =
+        failures.iter().map(|(jet, fault, at)| format!("{jet} {} at {at:.1} s", fault.name())).collect();
+    if list.is_empty() { String::new() } else { format!(" [{}]", list.join(", ")) }
+}
+
+/// Everything after the header (and `mc`'s jobs line): pass rate, end reasons,
+/// percentiles, worst runs, the reproduce command.
+pub fn body(id: &CampaignId, rows: &[RunRow]) -> String {
+    let mut out = String::new();
+    let n = rows.len() as u64;
+    let passed = rows.iter().filter(|r| r.passed()).count() as u64;
+    let (lo, hi) = wilson_interval(passed, n, Z_95);
+    let rate = if n > 0 { 100.0 * passed as f64 / n as f64 } else { 0.0 };
+    let _ = writeln!(
+        out,
+        "  pass rate {rate:.1} % ({passed} of {n}), 95 % Wilson interval [{:.1} %, {:.1} %]",
+        100.0 * lo,
+        100.0 * hi
+    );
+    let reasons: Vec<String> = end_reasons(rows).iter().map(|(k, v)| format!("{k} {v}")).collect();
+    let _ = writeln!(out, "  end reasons: {}", reasons.join(", "));
+    let _ = writeln!(out, "  {:<26} {:>11} {:>11} {:>11} {:>11}  of", "", "p5", "p50", "p95", "max");
+    for (name, pick) in COLUMNS {
+        let values = sorted_values(rows, pick);
+        let p = |q: f64| percentile(&values, q).map_or("-".to_string(), |v| format!("{v:.4e}"));
+        let max = values.last().map_or("-".to_string(), |v| format!("{v:.4e}"));
+        let _ = writeln!(
+            out,
+            "  {name:<26} {:>11} {:>11} {:>11} {max:>11}  {}",
+            p(0.05),
+            p(0.5),
+            p(0.95),
+            values.len()
+        );
+    }
+    let worst = worst_first(rows, id.limits);
+    let _ = writeln!(out, "  worst runs (largest of |alpha|/alpha_max, |omega_x|/omega_max at the end):");
+    for r in worst.iter().take(5) {
+        let what = match &r.outcome {
+            Ok(o) => format!(
+                "{} at {:.1} s, |alpha| {:.4}, |omega_x| {:.4}, {}",
+                o.end_reason,
+                o.end_time_s,
+                o.alpha_end_rad.abs(),
+                o.omega_x_end_rad_s.abs(),
+                if o.criteria_met { "met" } else { "NOT met" }
+            ),
+            Err(e) => format!("invalid draw: {e}"),
+        };
+        let failures = failures_text(&r.failures);
+        let _ = writeln!(out, "    run {:>6} (run seed {:#018x}): {what}{failures}", r.run_index, r.run_seed);
+    }
+    if let Some(first) = worst.first() {
+        let _ = writeln!(out, "  reproduce a run alone: {}", reproduce_command(id, first.run_index));
+    }
+    out
+}
+
+/// `descent sim ARG --seed S --run-index K`.
+pub fn reproduce_command(id: &CampaignId, run_index: u64) -> String {
+    format!("descent sim {} --seed {} --run-index {run_index}", id.argument, id.seed)
+}
+
+/// The same summary as one JSON object.
+pub fn json(id: &CampaignId, rows: &[RunRow], missing: &[u64]) -> serde_json::Value {
+    let n = rows.len() as u64;
+    let passed = rows.iter().filter(|r| r.passed()).count() as u64;
+    let (lo, hi) = wilson_interval(passed, n, Z_95);
+    let percentiles: serde_json::Map<String, serde_json::Value> = COLUMNS
+        .iter()
+        .map(|(name, pick)| {
+            let values = sorted_values(rows, *pick);
+            let p = |q: f64| percentile(&values, q);
+            let entry = serde_json::json!({
+                "p5": p(0.05), "p50": p(0.5), "p95": p(0.95), "max": values.last(), "count": values.len()
+            });
+            (name.to_string(), entry)
+        })
+        .collect();
+    let worst: Vec<serde_json::Value> = worst_first(rows, id.limits)
+        .into_iter()
+        .take(5)
+        .map(|r| {
+            let failures: Vec<serde_json::Value> = r
+                .failures
+                .iter()
+                .map(|(jet, fault, at)| serde_json::json!({"jet": jet.name(), "fault": fault.name(), "at_s": at}))
+                .collect();
+            serde_json::json!({
+                "run_index": r.run_index,
+                "run_seed": r.run_seed,
+                "outcome": r.outcome.as_ref().ok(),
+                "error": r.outcome.as_ref().err(),
+                "failures": failures,
+                "reproduce": reproduce_command(id, r.run_index),
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "campaign": id.name,
+        "scenario": id.argument,
+        "seed": id.seed,
+        "runs_planned": id.planned_runs,
+        "runs": n,
+        "missing_run_indices": missing,
+        "passed": passed,
+        "pass_rate_percent": if n > 0 { 100.0 * passed as f64 / n as f64 } else { 0.0 },
+        "wilson_95_percent": [100.0 * lo, 100.0 * hi],
+        "end_reasons": end_reasons(rows),
+        "percentiles": percentiles,
+        "worst_runs": worst,
+    })
+}

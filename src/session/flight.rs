@@ -1,0 +1,303 @@
+//! The one flight driver every front end uses: headless runs, replays, campaign runs,
+//! re-flown worst runs and the console. A [`Flight`] owns the simulation, the front end's
+//! own observer, the recorders, an optional journal being replayed and an optional journal
+//! file being written; it advances in chunks (so an interrupt acts within one), applies
+//! journal commands at their ticks and the operator's commands where the flight stands,
+//! and at the end closes every output once.
+
+use std::path::{Path, PathBuf};
+
+use super::interrupt::Interrupt;
+use crate::integrate::ticks;
+use crate::record::Recorder;
+use crate::scenario::Scenario;
+use crate::sim::journal::{Expected, Journal, JournalError, Replayer};
+use crate::sim::{Command, CommandError, EndReason, Level, LogEntry, Observer, RunEnd, Sim, Status, Summary};
+
+/// Simulated time between two looks at the interrupt.
+const CHUNK_S: f64 = 0.05;
+
+/// A journal file kept up to date as the flight goes (the console's).
+struct JournalFile {
+    journal: Journal,
+    path: PathBuf,
+}
+
+/// What a finished flight leaves.
+#[derive(Debug)]
+pub struct Finished {
+    pub summary: Summary,
+    /// The first error of an output (recording, CSV) while it was written or closed.
+    pub output_error: Option<std::io::Error>,
+}
+
+/// One flight and everything it writes to.
+pub struct Flight<V: Observer = ()> {
+    sim: Sim,
+    view: V,
+    recorders: Vec<Box<dyn Recorder>>,
+    replayer: Option<Replayer>,
+    journal: Option<JournalFile>,
+    /// Problems with the journal file, said once the flight is over.
+    notes: Vec<String>,
+}
+
+impl<V: Observer> Flight<V> {
+    /// A flight of `scenario` at its entry state, reporting to `view` and `recorders`.
+    pub fn new(scenario: Scenario, view: V, recorders: Vec<Box<dyn Recorder>>) -> Self {
+        Self { sim: Sim::new(scenario), view, recorders, replayer: None, journal: None, notes: Vec::new() }
+    }
+
+    /// Replays `replayer`'s commands at their ticks.
+    pub fn replaying(mut self, replayer: Replayer) -> Self {
+        self.replayer = Some(replayer);
+        self
+    }
+
+    /// Keeps a journal of the flight at `path` (written now and after every command), so a
+    /// crash loses nothing already done.
+    pub fn journaled(mut self, path: PathBuf, created: String) -> Self {
+        let journal = Journal::new(self.sim.scenario(), created);
+        self.journal = Some(JournalFile { journal, path });
+        self.write_journal();
+        self
+    }
+
+    pub fn sim(&self) -> &Sim {
+        &self.sim
+    }
+
+    pub fn view(&self) -> &V {
+        &self.view
+    }
+
+    pub fn view_mut(&mut self) -> &mut V {
+        &mut self.view
+    }
+
+    pub fn is_replaying(&self) -> bool {
+        self.replayer.is_some()
+    }
+
+    /// The flown flight's end as the replayed journal recorded it.
+    pub fn expected(&self) -> Option<&Expected> {
+        self.replayer.as_ref().and_then(|r| r.expected.as_ref())
+    }
+
+    pub fn journal_path(&self) -> Option<&Path> {
+        self.journal.as_ref().map(|j| j.path.as_path())
+    }
+
+    /// The journal as it stands (the scenario and every command so far).
+    pub fn journal(&self) -> Option<&Journal> {
+        self.journal.as_ref().map(|j| &j.journal)
+    }
+
+    /// Stops replaying: the operator flies from here.
+    pub fn take_over(&mut self) {
+        self.replayer = None;
+    }
+
+    /// Whole steps until the clock reaches `target_ns` (the last step may end past it) or
+    /// the flight ends, applying journal commands at their ticks and stopping at an
+    /// interrupt. A journal that does not fit the flight stops being replayed and is the
+    /// error (the flight itself goes on: the caller decides).
+    pub fn advance_to(&mut self, target_ns: i64, interrupt: &Interrupt) -> Result<&Status, JournalError> {
+        let chunk_ns = ticks(CHUNK_S);
+        self.apply_due()?;
+        while self.sim.is_running() && self.sim.t_ns() < target_ns {
+            let mut goal = target_ns.min(self.sim.t_ns().saturating_add(chunk_ns));
+            if let Some(next) = self.replayer.as_ref().and_then(Replayer::next_tick) {
+                goal = goal.min(next);
+            }
+            let mut feed = (&mut self.view, &mut self.recorders);
+            self.sim.advance_to(goal, &mut feed);
+            self.apply_due()?;
+            self.check_outputs();
+            if self.sim.is_running() && interrupt.requested() {
+                self.interrupt();
+            }
+        }
+        Ok(self.sim.status())
+    }
+
+    /// To the end of the flight.
+    pub fn run_to_end(&mut self, interrupt: &Interrupt) -> Result<&Status, JournalError> {
+        self.advance_to(i64::MAX, interrupt)
+    }
+
+    /// The operator's command, at the step boundary where the flight stands (journaled).
+    pub fn apply(&mut self, command: Command) -> Result<(), CommandError> {
+        let mut feed = (&mut self.view, &mut self.recorders);
+        self.sim.apply(command, &mut feed)?;
+        self.write_journal();
+        Ok(())
+    }
+
+    /// Ends the flight where it stands (a quit, an interrupt).
+    pub fn interrupt(&mut self) {
+        let mut feed = (&mut self.view, &mut self.recorders);
+        self.sim.interrupt(&mut feed);
+    }
+
+    /// Ends the flight if it is still going, writes the journal (with the end a replay
+    /// must reproduce) into its file and the recording, and closes every recorder.
+    pub fn finish(&mut self) -> Finished {
+        self.interrupt();
+        let summary = self.sim.summary();
+        if let Some(file) = &mut self.journal {
+            file.journal.expected = Some(Expected::of(&summary));
+        }
+        self.write_journal();
+        if let Some(text) = self.journal.as_ref().and_then(|file| file.journal.to_toml().ok()) {
+            for recorder in &mut self.recorders {
+                recorder.attach_document("journal", &text);
+            }
+        }
+        let mut output_error = None;
+        for recorder in &mut self.recorders {
+            if let Err(e) = recorder.finish(&summary) {
+                output_error.get_or_insert(e);
+            }
+        }
+        self.recorders.clear();
+        let mut summary = summary;
+        if let Some(e) = &output_error
+            && summary.error.is_none()
+        {
+            // The flight ended, but what it wrote did not: the run has failed all the same.
+            summary.end_reason = RunEnd::Failed;
+            summary.error = Some(format!("an output failed at the end: {e}"));
+            summary.criteria_met = false;
+        }
+        Finished { summary, output_error }
+    }
+
+    /// Stops the flight as failed when an output has failed (a full disk): going on would
+    /// lose what the outputs should have kept without anybody knowing.
+    fn check_outputs(&mut self) {
+        if !self.sim.is_running() {
+            return;
+        }
+        if let Some(message) = self.recorders.iter().find_map(|r| r.error()) {
+            let mut feed = (&mut self.view, &mut self.recorders);
+            self.sim.fail_output(message, &mut feed);
+        }
+    }
+
+    /// What went wrong with the journal file, for after the flight.
+    pub fn notes(&self) -> &[String] {
+        &self.notes
+    }
+
+    /// Applies the replayed journal's commands due now; drops the replayer on an error.
+    fn apply_due(&mut self) -> Result<(), JournalError> {
+        let Some(replayer) = self.replayer.as_mut() else { return Ok(()) };
+        let applied = self.sim.journal().len();
+        let mut feed = (&mut self.view, &mut self.recorders);
+        let result = replayer.apply_due(&mut self.sim, &mut feed);
+        if self.sim.journal().len() != applied {
+            self.write_journal();
+        }
+        if result.is_err() {
+            self.replayer = None;
+        }
+        result
+    }
+
+    /// Rewrites the journal file (a few kB) from the simulation's commands.
+    fn write_journal(&mut self) {
+        let Some(file) = &mut self.journal else { return };
+        file.journal.record(self.sim.journal());
+        file.journal.interrupted_at_ns = match self.sim.status() {
+            Status::Ended(EndReason::Interrupted) => Some(self.sim.t_ns()),
+            _ => None,
+        };
+        let written = match file.journal.to_toml() {
+            Ok(text) => std::fs::write(&file.path, text).map_err(|e| e.to_string()),
+            Err(e) => Err(e.to_string()),
+        };
+        if let Err(e) = written {
+            let note = format!("cannot write the journal {}: {e}", file.path.display());
+            let entry = LogEntry { t_ns: self.sim.t_ns(), level: Level::Error, text: note.clone() };
+            self.view.log(&entry);
+            if !self.notes.contains(&note) {
+                self.notes.push(note.clone());
+            }
+            let mut feed = (&mut self.view, &mut self.recorders);
+            self.sim.fail_output(note, &mut feed);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::{ControlMode, JetId};
+    use crate::record::MemoryRecorder;
+    use crate::scenario::{KeyPath, Override};
+
+    fn scenario() -> Scenario {
+        crate::scenario::load("bakry2022", &[Override::parse("end.max_time_s=60").unwrap()]).unwrap()
+    }
+
+    #[test]
+    fn replaying_a_journal_reproduces_the_flight_bit_for_bit() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("flight.journal.toml");
+        // The original flight, driven in uneven chunks as a console would.
+        let never = Interrupt::never();
+        let mut original = Flight::new(scenario(), MemoryRecorder::default(), Vec::new())
+            .journaled(path.clone(), String::new());
+        original.advance_to(ticks(2.0) + 777, &never).unwrap();
+        original.apply(Command::SetControl(ControlMode::Manual)).unwrap();
+        original.advance_to(ticks(4.1), &never).unwrap();
+        original.apply(Command::Fire { jet: JetId::RollPlus, duration_ns: 80_000_000 }).unwrap();
+        original.advance_to(ticks(9.3), &never).unwrap();
+        original.apply(Command::SetControl(ControlMode::BELLMAN)).unwrap();
+        let set =
+            Command::Set { key: KeyPath::parse("integrator.method").unwrap(), value: "variable".into() };
+        original.apply(set).unwrap();
+        original.advance_to(ticks(20.0) + 12_345, &never).unwrap();
+        let flown = original.finish();
+
+        let (replay_scenario, replayer) = super::super::load_journal(&path).unwrap();
+        let mut replay =
+            Flight::new(replay_scenario, MemoryRecorder::default(), Vec::new()).replaying(replayer);
+        let expected = replay.expected().cloned().unwrap();
+        replay.run_to_end(&never).unwrap();
+        let replayed = replay.finish();
+
+        assert_eq!(replayed.summary, flown.summary);
+        assert!(expected.differences(&replayed.summary).is_empty());
+        assert_eq!(replay.view().samples, original.view().samples);
+        assert_eq!(replay.view().edges, original.view().edges);
+        assert_eq!(replay.sim().t_ns(), original.sim().t_ns());
+    }
+
+    #[test]
+    fn a_journal_that_cannot_be_written_fails_the_flight_at_once() {
+        let mut flight = Flight::new(scenario(), MemoryRecorder::default(), Vec::new())
+            .journaled("/dev/full".into(), String::new());
+        flight.run_to_end(&Interrupt::never()).unwrap();
+        let finished = flight.finish();
+        assert_eq!(finished.summary.end_reason, RunEnd::Failed);
+        let error = finished.summary.error.unwrap_or_default();
+        assert!(error.contains("/dev/full") && error.contains("No space left"), "{error}");
+        assert!(flight.sim().time_s() < 0.1, "stopped where it failed, at the start");
+    }
+
+    #[test]
+    fn a_command_off_the_step_grid_stops_the_replay_with_a_reason() {
+        let mut journal = Journal::new(&scenario(), String::new());
+        journal.commands.push(crate::sim::journal::JournalLine {
+            t_ns: 1_500,
+            action: crate::sim::journal::Action::Mark { note: "odd".into() },
+        });
+        let replayer = Replayer::new(&journal).unwrap();
+        let mut flight = Flight::new(scenario(), (), Vec::new()).replaying(replayer);
+        let error = flight.run_to_end(&Interrupt::never()).unwrap_err();
+        assert!(error.to_string().contains("without a step boundary"), "{error}");
+        assert!(!flight.is_replaying());
+    }
+}

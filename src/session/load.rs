@@ -1,0 +1,52 @@
+//! Loading what a run flies: a scenario argument with its `--set` overrides, a console
+//! journal with the scenario it flew, and one run of a campaign. Every error here happens
+//! before a run starts (exit 2).
+
+use std::path::Path;
+
+use super::{Failure, say};
+use crate::scenario::dispersion::Dispersions;
+use crate::scenario::{Override, Scenario};
+use crate::sim::journal::{Journal, Replayer};
+
+/// Loads a scenario argument with its `--set` overrides.
+pub fn load_scenario(argument: &str, set: &[String]) -> Result<Scenario, Failure> {
+    let overrides = set
+        .iter()
+        .map(|text| Override::parse(text).map_err(|e| Failure::setup(anyhow::anyhow!("--set {e}"))))
+        .collect::<Result<Vec<_>, _>>()?;
+    crate::scenario::load(argument, &overrides).map_err(Failure::setup)
+}
+
+/// Reads a journal file and the scenario it flew.
+pub fn load_journal(path: &Path) -> Result<(Scenario, Replayer), Failure> {
+    let fail = |e: &dyn std::fmt::Display| Failure::setup(anyhow::anyhow!("{}: {e}", path.display()));
+    let text = crate::scenario::read_input(path).map_err(|e| fail(&format!("cannot read: {e}")))?;
+    let journal = Journal::from_toml(&text).map_err(|e| fail(&e))?;
+    let overrides = journal.parsed_overrides().map_err(|e| fail(&e))?;
+    let scenario = crate::scenario::from_source(journal.source(), &overrides)
+        .map_err(|e| fail(&format!("the journal's scenario: {e}")))?;
+    let replayer = Replayer::new(&journal).map_err(|e| fail(&e))?;
+    Ok((scenario, replayer))
+}
+
+/// Run `index` of a campaign with master seed `seed`, as `descent mc` flies it, telling
+/// the user the drawn values unless `quiet`.
+pub fn campaign_case(base: &Scenario, seed: u64, index: u64, quiet: bool) -> Result<Scenario, Failure> {
+    let dispersions = Dispersions::parse(base).map_err(Failure::setup)?;
+    let draw = dispersions.draw(seed, index).map_err(|e| Failure::setup(anyhow::anyhow!(e)))?;
+    let scenario = draw.apply(base).map_err(Failure::setup)?;
+    if !quiet {
+        let values: Vec<String> = draw.values.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+        let failures: Vec<String> = draw
+            .failures
+            .iter()
+            .map(|(jet, fault, at)| format!("{jet} {} at {at} s", fault.name()))
+            .collect();
+        say(&format!("run {index} of seed {seed} (run seed {:#018x}): {}", draw.seed, values.join(", ")));
+        if !failures.is_empty() {
+            say(&format!("jet failures: {}", failures.join(", ")));
+        }
+    }
+    Ok(scenario)
+}

@@ -1,0 +1,18 @@
+//! Services shared by every front end (headless runs, campaigns, sweeps, the console),
+//! below all of them: the flight driver [`Flight`], loading scenarios and journals,
+//! opening outputs, outcomes and exit codes, the interrupt flag, the option structs the
+//! front ends take, and writing to the user.
+
+pub mod flight;
+pub mod interrupt;
+pub mod load;
+pub mod options;
+pub mod outcome;
+pub mod outputs;
+pub mod say;
+
+pub use flight::{Finished, Flight};
+pub use interrupt::Interrupt;
+pub use load::{campaign_case, load_journal, load_scenario};
+pub use outcome::{EXIT_CODES, Failure, Outcome};
+pub use say::{print, say};

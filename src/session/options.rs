@@ -1,0 +1,216 @@
+//! What the front ends can be asked for, as plain option structs built once from the
+//! command line (drivers never see clap types), and the option values that parse from
+//! text: campaign shards and sweep ranges.
+
+use std::path::PathBuf;
+
+use crate::scenario::{KeyPath, doc};
+
+/// Where a run's Rerun recording goes.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RecordOptions {
+    /// Write the recording here (default: `recordings/<scenario>-<UTC time>.rrd`).
+    pub record: Option<PathBuf>,
+    pub no_record: bool,
+    /// Stream to a live viewer at this address (empty: the default address).
+    pub connect: Option<String>,
+}
+
+/// The outputs of a run.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct OutputOptions {
+    /// Print the summary as JSON.
+    pub json: bool,
+    pub csv: Option<PathBuf>,
+    /// Print nothing but errors.
+    pub quiet: bool,
+    pub recording: RecordOptions,
+}
+
+/// What a campaign asks for.
+#[derive(Clone, Debug)]
+pub struct CampaignOptions {
+    pub runs: u64,
+    pub seed: u64,
+    pub jobs: Option<usize>,
+    pub shard: Option<Shard>,
+    pub csv: Option<PathBuf>,
+    pub record_worst: usize,
+    /// Exit 1 when the pass rate (%) is below this.
+    pub min_pass_rate: Option<f64>,
+    pub quiet: bool,
+}
+
+/// What a sweep asks for.
+#[derive(Clone, Debug)]
+pub struct SweepOptions {
+    pub ranges: Vec<Range>,
+    pub csv: Option<PathBuf>,
+    pub jobs: Option<usize>,
+}
+
+/// How many worker threads `--jobs` may ask for, at most, per core.
+pub const JOBS_PER_CORE: usize = 4;
+
+/// The worker threads for `--jobs` (all cores when not given), refused outside
+/// 1 … `JOBS_PER_CORE` × the cores (thousands of threads only cost time and memory).
+pub fn worker_threads(jobs: Option<usize>) -> Result<usize, OptionError> {
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
+    let most = JOBS_PER_CORE * cores;
+    match jobs {
+        None => Ok(cores),
+        Some(j) if (1..=most).contains(&j) => Ok(j),
+        Some(j) => Err(OptionError::new(
+            &format!("--jobs {j}"),
+            &format!("must be 1 to {most} ({JOBS_PER_CORE} per core, {cores} cores here)"),
+        )),
+    }
+}
+
+/// A pass-rate threshold in percent: a finite number in [0, 100].
+pub fn check_pass_rate(percent: Option<f64>) -> Result<Option<f64>, OptionError> {
+    match percent {
+        Some(p) if !(0.0..=100.0).contains(&p) => {
+            Err(OptionError::new(&format!("--min-pass-rate {p}"), "must be a percentage from 0 to 100"))
+        }
+        other => Ok(other),
+    }
+}
+
+/// An option value that does not parse.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("`{text}`: {why}")]
+pub struct OptionError {
+    pub text: String,
+    pub why: String,
+}
+
+impl OptionError {
+    fn new(text: &str, why: &str) -> Self {
+        Self { text: text.to_string(), why: why.to_string() }
+    }
+}
+
+/// `--shard I/N`: the I-th (1-based) of N contiguous blocks of run indices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    pub index: u64,
+    pub count: u64,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = OptionError;
+    fn from_str(text: &str) -> Result<Self, OptionError> {
+        let bad = |why: &str| OptionError::new(text, why);
+        let (i, n) = text.split_once('/').ok_or_else(|| bad("expected I/N, e.g. 2/8"))?;
+        let parse = |s: &str| s.trim().parse::<u64>().map_err(|_| bad("expected I/N with whole numbers"));
+        let shard = Shard { index: parse(i)?, count: parse(n)? };
+        if shard.count == 0 || shard.index == 0 || shard.index > shard.count {
+            return Err(bad("need 1 <= I <= N"));
+        }
+        Ok(shard)
+    }
+}
+
+impl Shard {
+    /// The run indices of this shard out of `runs`.
+    pub fn range(&self, runs: u64) -> std::ops::Range<u64> {
+        let bound = |k: u64| ((k as u128 * runs as u128) / self.count as u128) as u64;
+        bound(self.index - 1)..bound(self.index)
+    }
+}
+
+/// One swept key and its values.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Range {
+    pub key: KeyPath,
+    pub values: Vec<toml::Value>,
+}
+
+impl std::str::FromStr for Range {
+    type Err = OptionError;
+    /// `KEY=START:STOP:COUNT`, `KEY=log:START:STOP:COUNT` or `KEY=a,b,c`.
+    fn from_str(text: &str) -> Result<Self, OptionError> {
+        let bad = |why: String| OptionError::new(text, &why);
+        let (key, spec) = text.split_once('=').ok_or_else(|| bad("expected KEY=START:STOP:COUNT".into()))?;
+        let key = KeyPath::parse(key.trim()).map_err(|e| bad(e.to_string()))?;
+        let spec = spec.trim();
+        let (log, grid) = match spec.strip_prefix("log:") {
+            Some(rest) => (true, rest),
+            None => (false, spec),
+        };
+        let parts: Vec<&str> = grid.split(':').collect();
+        let values = if parts.len() == 3 {
+            let number = |s: &str| s.trim().parse::<f64>().map_err(|_| bad(format!("`{s}` is not a number")));
+            let (start, stop) = (number(parts[0])?, number(parts[1])?);
+            let count: usize =
+                parts[2].trim().parse().map_err(|_| bad("COUNT must be a whole number".into()))?;
+            if count == 0 || count > 10_000 {
+                return Err(bad("COUNT must be 1 to 10000".into()));
+            }
+            if log && (start <= 0.0 || stop <= 0.0) {
+                return Err(bad("a logarithmic range needs START, STOP > 0".into()));
+            }
+            (0..count)
+                .map(|i| {
+                    let f = if count == 1 { 0.0 } else { i as f64 / (count - 1) as f64 };
+                    let v = match (i, log) {
+                        // The ends exactly as given (exp(ln x) need not be x).
+                        (0, _) => start,
+                        (i, _) if i + 1 == count => stop,
+                        (_, true) => start * (stop / start).powf(f),
+                        (_, false) => start + f * (stop - start),
+                    };
+                    toml::Value::Float(v)
+                })
+                .collect()
+        } else if !log && parts.len() == 1 {
+            spec.split(',').map(|v| doc::parse_value(v.trim())).collect()
+        } else {
+            return Err(bad("expected START:STOP:COUNT, log:START:STOP:COUNT or a list a,b,c".into()));
+        };
+        Ok(Range { key, values })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_cover_the_runs_in_contiguous_blocks() {
+        for runs in [0_u64, 1, 7, 10, 1000] {
+            for count in [1_u64, 2, 3, 8] {
+                let mut next = 0;
+                for index in 1..=count {
+                    let range = Shard { index, count }.range(runs);
+                    assert_eq!(range.start, next);
+                    next = range.end;
+                }
+                assert_eq!(next, runs);
+            }
+        }
+    }
+
+    #[test]
+    fn shard_specs_are_checked() {
+        assert_eq!("2/8".parse::<Shard>(), Ok(Shard { index: 2, count: 8 }));
+        for bad in ["0/8", "9/8", "2", "a/b", "1/0"] {
+            assert!(bad.parse::<Shard>().is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn ranges_parse_linear_log_and_lists() {
+        let r: Range = "control.a_alpha=1:4:4".parse().unwrap();
+        assert_eq!(r.values, [1.0, 2.0, 3.0, 4.0].map(toml::Value::Float).to_vec());
+        let r: Range = "integrator.step_s=log:1e-4:1e-2:3".parse().unwrap();
+        let v: Vec<f64> = r.values.iter().map(|v| v.as_float().unwrap()).collect();
+        assert!((v[1] - 1e-3).abs() < 1e-15 && (v[0] - 1e-4).abs() < 1e-18);
+        let r: Range = "integrator.method=fixed,variable".parse().unwrap();
+        assert_eq!(r.values, vec![toml::Value::from("fixed"), toml::Value::from("variable")]);
+        for bad in ["x", "a.b=1:2", "a.b=1:2:0", "a.b=log:0:1:3", "a.b=1:x:3"] {
+            assert!(bad.parse::<Range>().is_err(), "{bad}");
+        }
+    }
+}

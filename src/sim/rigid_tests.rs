@@ -1,0 +1,126 @@
+//! The rigid-body attitude model flown by the simulation (docs/model.md section 13):
+//! determinism, the shared trajectory, what the law sees at entry, the keys' rules and the
+//! law's effect through the phase-gated jets.
+
+use super::*;
+use crate::record::MemoryRecorder;
+use crate::scenario::{KeyPath, Override, load};
+
+fn scenario(name: &str, sets: &[&str]) -> Scenario {
+    let overrides: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
+    load(name, &overrides).unwrap()
+}
+
+fn fly(name: &str, sets: &[&str]) -> (Sim, MemoryRecorder) {
+    let mut sim = Sim::new(scenario(name, sets));
+    let mut memory = MemoryRecorder::default();
+    sim.run(&mut memory);
+    (sim, memory)
+}
+
+const RIGID: &str = "attitude.model=rigid_body";
+
+#[test]
+fn rigid_body_runs_are_bit_identical() {
+    let (a, ma) = fly("bakry2022", &[RIGID]);
+    let (b, mb) = fly("bakry2022", &[RIGID]);
+    assert_eq!(ma.samples, mb.samples);
+    assert_eq!(ma.firings, mb.firings);
+    assert_eq!(a.summary().propellant_kg, b.summary().propellant_kg);
+    assert!(ma.samples.iter().all(|s| s.body.is_some()), "every sample carries the body rates");
+    // Advancing in uneven chunks gives the same samples as one run.
+    let mut sim = Sim::new(scenario("bakry2022", &[RIGID]));
+    let mut chunked = MemoryRecorder::default();
+    let mut target_ns = 0;
+    while sim.is_running() {
+        target_ns += 37_777_777;
+        sim.advance_to(target_ns, &mut chunked);
+    }
+    assert_eq!(chunked.samples, ma.samples);
+}
+
+/// The coupling is one way, so both models fly the same V, γ, H; they differ only where
+/// different jet edges split a step differently (Euler's rounding of two sub-steps).
+#[test]
+fn both_models_fly_the_same_trajectory() {
+    let (paper, mp) = fly("bakry2022", &[]);
+    let (rigid, mr) = fly("bakry2022", &[RIGID]);
+    assert!((paper.t_ns() - rigid.t_ns()).abs() < 1_000, "{} vs {} ns", paper.t_ns(), rigid.t_ns());
+    assert_eq!(mp.samples.len(), mr.samples.len());
+    let mut worst = [0.0_f64; 3];
+    for (p, r) in mp.samples.iter().zip(&mr.samples).filter(|(p, r)| p.t_ns == r.t_ns) {
+        worst[0] = worst[0].max((p.state.velocity_m_s - r.state.velocity_m_s).abs() / p.state.velocity_m_s);
+        worst[1] = worst[1].max((p.state.flight_path_rad - r.state.flight_path_rad).abs());
+        worst[2] = worst[2].max((p.state.altitude_m - r.state.altitude_m).abs() / p.state.altitude_m);
+    }
+    assert!(worst.iter().all(|&w| w < 1e-7), "relative V, absolute gamma, relative H: {worst:?}");
+    assert!(mp.samples.iter().all(|s| s.body.is_none()));
+}
+
+#[test]
+fn the_law_sees_the_entry_state_at_entry() {
+    let sim = Sim::new(scenario("bakry2022", &[RIGID]));
+    let entry = sim.scenario().entry;
+    let seen = sim.state();
+    assert!((seen.alpha_rad - entry.alpha_rad).abs() < 1e-12, "{seen:?}");
+    assert!((seen.phase_rad - entry.phase_rad).abs() < 1e-12, "{seen:?}");
+    assert_eq!(seen.roll_rate_rad_s, entry.roll_rate_rad_s);
+}
+
+#[test]
+fn attitude_keys_cannot_be_set_during_a_run_and_the_gate_is_checked() {
+    let s = scenario("bakry2022", &[]);
+    for key in ["attitude.model", "attitude.transverse_gate_rad"] {
+        let value =
+            if key == "attitude.model" { toml::Value::from("rigid_body") } else { toml::Value::from(0.3) };
+        assert!(s.with_set(&KeyPath::parse(key).unwrap(), value).is_err(), "{key}");
+    }
+    let overrides = [Override::parse("attitude.transverse_gate_rad=0").unwrap()];
+    assert!(load("bakry2022", &overrides).is_err());
+}
+
+#[test]
+fn the_law_through_gated_jets_lowers_alpha_on_the_rigid_body() {
+    for (name, jets) in [
+        ("bakry2022", "thrusters.mode=pulse"),
+        ("bakry2022-blunt", "thrusters.mode=pulse"),
+        ("bakry2022", "thrusters.mode=ideal"),
+    ] {
+        let (with_law, _) = fly(name, &[RIGID, jets]);
+        let (without, _) = fly(name, &[RIGID, jets, "control.law=off"]);
+        let (a, b) = (with_law.summary().alpha_end_rad, without.summary().alpha_end_rad);
+        assert!(a < 0.5 * b, "{name}, {jets}: alpha at deploy {a} with the law, {b} without");
+        assert_eq!(without.summary().propellant_kg, 0.0);
+        assert!(with_law.summary().propellant_kg > 0.0);
+    }
+}
+
+/// A flight with operator commands, replayed from its journal on a fresh simulation, gives
+/// the same samples bit for bit (what `descent replay` relies on).
+#[test]
+fn a_rigid_body_journal_replays_bit_identically() {
+    let sets = [RIGID, "end.max_time_s=60"];
+    let mut sim = Sim::new(scenario("bakry2022", &sets));
+    let mut original = MemoryRecorder::default();
+    sim.advance_to(crate::integrate::ticks(10.0), &mut original);
+    sim.apply(Command::SetControl(crate::control::ControlMode::Off), &mut original).unwrap();
+    sim.advance_to(crate::integrate::ticks(20.0), &mut original);
+    let set =
+        Command::Set { key: KeyPath::parse("control.a_alpha").unwrap(), value: toml::Value::Float(8.0) };
+    sim.apply(set, &mut original).unwrap();
+    sim.apply(Command::SetControl(crate::control::ControlMode::BELLMAN), &mut original).unwrap();
+    sim.run(&mut original);
+    let journal = sim.journal().to_vec();
+    assert_eq!(journal.len(), 3);
+
+    let mut replay = Sim::new(scenario("bakry2022", &sets));
+    let mut replayed = MemoryRecorder::default();
+    for entry in &journal {
+        replay.advance_to(entry.t_ns, &mut replayed);
+        assert_eq!(replay.t_ns(), entry.t_ns);
+        replay.apply(entry.command.clone(), &mut replayed).unwrap();
+    }
+    replay.run(&mut replayed);
+    assert_eq!(replayed.samples, original.samples);
+    assert_eq!(replayed.firings, original.firings);
+}

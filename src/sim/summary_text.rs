@@ -1,0 +1,101 @@
+//! The run summary as the block of text `descent sim` prints and the recording keeps.
+
+use std::fmt;
+
+use super::Summary;
+
+/// What the averaged prediction and the phase-rate check say under a law without gains.
+pub const NO_GAINS: &str = "n/a (law has no gains)";
+
+fn time(t: Option<f64>) -> String {
+    t.map_or_else(|| "never".to_string(), |t| format!("{t:.2} s"))
+}
+
+/// The summary of docs/model.md section 10 as a block of text.
+impl fmt::Display for Summary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let s = self;
+        writeln!(
+            f,
+            "scenario {}: {} at t = {:.3} s",
+            s.scenario,
+            s.end_reason.name().replace('_', " "),
+            s.end_time_s
+        )?;
+        if let Some(error) = &s.error {
+            writeln!(f, "  error: {error}")?;
+        }
+        writeln!(
+            f,
+            "  end state      H {:.3} m, V {:.2} m/s, gamma {:.4} rad, Mach {:.2}, q {:.1} Pa",
+            s.end_altitude_m,
+            s.end_velocity_m_s,
+            s.end_flight_path_angle_rad,
+            s.mach_end,
+            s.dynamic_pressure_end_pa
+        )?;
+        match (s.alpha_avg_end_rad, s.omega_x_avg_end_rad_s) {
+            (Some(alpha_avg), Some(omega_avg)) => writeln!(
+                f,
+                "  attitude       alpha {:.5} rad (averaged prediction {alpha_avg:.3e}), omega_x {:.5} rad/s (averaged {omega_avg:.3e})",
+                s.alpha_end_rad, s.omega_x_end_rad_s
+            )?,
+            _ => writeln!(
+                f,
+                "  attitude       alpha {:.5} rad, omega_x {:.5} rad/s (averaged prediction {NO_GAINS})",
+                s.alpha_end_rad, s.omega_x_end_rad_s
+            )?,
+        }
+        writeln!(
+            f,
+            "  convergence    alpha first below threshold {}, settled {}; omega_x first below {}, settled {}",
+            time(s.alpha_first_below_s),
+            time(s.alpha_settle_s),
+            time(s.omega_x_first_below_s),
+            time(s.omega_x_settle_s)
+        )?;
+        writeln!(
+            f,
+            "  peaks          q {:.0} Pa at {:.1} s, deceleration {:.2} g at {:.1} s, k_alpha {:.3}, k_omega {:.3}",
+            s.peak_dynamic_pressure_pa,
+            s.peak_dynamic_pressure_at_s,
+            s.peak_deceleration_g,
+            s.peak_deceleration_at_s,
+            s.peak_k_alpha,
+            s.peak_k_omega
+        )?;
+        let phase =
+            if s.alpha_avg_end_rad.is_some() { time(s.phase_rate_too_slow_at_s) } else { NO_GAINS.into() };
+        writeln!(
+            f,
+            "  averaging      k_alpha above {} from {}; phase rate below eps*K from {phase}",
+            s.k_alpha_bound,
+            time(s.k_alpha_bound_exceeded_at_s),
+        )?;
+        match s.attitude_model {
+            Some(model) => writeln!(f, "  jets ({}, control {}, attitude {model})", s.thrusters, s.control)?,
+            None => writeln!(f, "  jets ({}, control {})", s.thrusters, s.control)?,
+        }
+        for (jet, pulses) in &s.pulses {
+            writeln!(
+                f,
+                "    {jet:<12} {pulses:>6} pulses  {:>9.3} s on  {:>9.5} kg",
+                s.jet_on_time_s.get(jet).copied().unwrap_or_default(),
+                s.propellant_kg_per_jet.get(jet).copied().unwrap_or_default()
+            )?;
+        }
+        writeln!(f, "    propellant total {:.5} kg", s.propellant_kg)?;
+        writeln!(
+            f,
+            "  integrator     {}: {} steps, {} rejected, {} right-hand-side evaluations",
+            s.integrator, s.steps, s.rejected_steps, s.rhs_evaluations
+        )?;
+        let verdict = if s.criteria_met { "MET" } else { "NOT MET" };
+        let details: Vec<String> = s.criteria.iter().map(|c| c.describe()).collect();
+        writeln!(f, "  criteria       {verdict}: {}", details.join("; "))?;
+        for warning in &s.warnings {
+            writeln!(f, "  warning: {warning}")?;
+        }
+        Ok(())
+    }
+}
