@@ -35,7 +35,10 @@ fn frame_benchmarks(c: &mut Criterion) {
                     sim: &sim,
                     flight: &flight,
                     recording: "recordings/bench.rrd",
-                    pace: Pace { warp: "x1".into(), behind: false, margin: Some(400.0) },
+                    pace: Pace {
+                        warp: "x1".into(),
+                        reading: descent::tui::pacer::PaceReading::Margin(400.0),
+                    },
                     theme: Theme { color: true },
                 };
                 terminal.draw(|frame| view::draw(frame, black_box(&screen))).unwrap();

@@ -1,6 +1,8 @@
 //! The console in a real terminal: tmux runs it, send-keys drives it, capture-pane reads
-//! it. It pauses, steps, switches the integrator, fails a jet, survives a resize and quits;
-//! the terminal is left in its normal mode; the journal replays to the same flight. Without
+//! it. It pauses, steps, switches the integrator, fails a jet, survives a resize, asks
+//! before it quits; `:control.law=off` stops the pulses; a rewind flies on and its journal
+//! replays to the same end; a replay refuses flight keys until `t`; the terminal is left
+//! in its normal mode. Without
 //! tmux the tests are skipped with a message, except under CI, where that is a failure.
 
 use std::path::{Path, PathBuf};
@@ -174,28 +176,134 @@ fn the_console_pauses_steps_switches_fails_a_jet_resizes_quits_and_replays() {
     pane.wait_for("the help closed", |s| !s.contains("take over from a journal"));
 
     pane.resize(80, 24);
-    pane.wait_for("a redraw at 80x24", |s| {
-        s.contains("Spc pause") && s.lines().all(|l| l.chars().count() <= 80)
+    pane.wait_for("a redraw at 80x24 that keeps help and quit", |s| {
+        s.contains("? help  q quit") && s.lines().all(|l| l.chars().count() <= 80)
     });
 
+    // `q` asks; another key cancels and does nothing else; `q q` quits.
     pane.keys(&["q"]);
+    pane.wait_for("the quit question", |s| s.contains("quit? q/y"));
+    pane.keys(&["x"]);
+    pane.wait_for("the question gone", |s| !s.contains("quit? q/y") && s.contains("PAUSED"));
+    assert!(!pane.capture().contains("transverse+ FAIL"), "the cancelling key failed no jet");
+    pane.keys(&["q", "q"]);
     let exit = wait_for_file(&dir.path().join("exit.txt"));
-    assert_eq!(exit.trim(), "130", "quitting mid-flight is an interrupted run");
+    assert_eq!(exit.trim(), "1", "an operator's quit before deploy: criteria not met");
     assert_terminal_restored(dir.path());
     let after = pane.capture_history();
-    assert!(
-        after.contains("interrupted at t ="),
-        "the summary is printed after the console closes:\n{after}"
-    );
+    assert!(after.contains("quit at t ="), "the summary is printed after the console closes:\n{after}");
 
     let journal = dir.path().join("run.journal.toml");
     assert!(journal.exists());
-    let replay = Command::new(binary()).arg("replay").arg(&journal).arg("--no-record").output().unwrap();
+    let replay =
+        Command::new(binary()).arg("replay").arg(&journal).args(["--no-record", "--json"]).output().unwrap();
     let stderr = String::from_utf8_lossy(&replay.stderr);
-    assert_eq!(replay.status.code(), Some(130), "{stderr}");
+    assert_eq!(replay.status.code(), Some(1), "the replay of a quit is a completed run: {stderr}");
     assert!(stderr.contains("matches the journal's flight bit for bit"), "{stderr}");
+    let summary: serde_json::Value = serde_json::from_slice(&replay.stdout).unwrap();
+    assert_eq!(summary["end_reason"], "quit");
     let text = std::fs::read_to_string(&journal).unwrap();
     assert!(text.contains("action = \"jet_fault\"") && text.contains("value = \"variable\""), "{text}");
+}
+
+/// The pulse counts in the jets panel, in order.
+fn pulse_counts(screen: &str) -> Vec<u64> {
+    screen
+        .lines()
+        .filter_map(|line| {
+            let after = line.split(['│', '|']).find(|cell| {
+                cell.trim_start().starts_with("roll") || cell.trim_start().starts_with("transverse")
+            })?;
+            after
+                .split_whitespace()
+                .find_map(|w| w.strip_suffix('p').or(Some(w)).and_then(|n| n.parse().ok()))
+        })
+        .collect()
+}
+
+#[test]
+fn control_law_off_from_the_prompt_stops_the_pulses() {
+    if !tmux_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let pane = Pane::start(
+        &format!("descent-law-off-{}", std::process::id()),
+        dir.path(),
+        160,
+        48,
+        &console_command(dir.path(), "bakry2022"),
+    );
+    pane.wait_for("the console running", |s| s.contains("RUNNING"));
+    pane.keys(&["+", "+", "+"]);
+    pane.wait_for("pulses", |s| pulse_counts(s).iter().sum::<u64>() > 10);
+    pane.keys(&[":"]);
+    pane.wait_for("the prompt", |s| s.contains("set key=value"));
+    pane.keys(&["control.la", "Tab"]);
+    pane.wait_for("completion", |s| s.contains("control.law="));
+    pane.keys(&["off", "Enter"]);
+    let off = pane.wait_for("control off", |s| s.contains("control off"));
+    std::thread::sleep(Duration::from_millis(1500));
+    let later = pane.capture();
+    assert!(header_time(&later) > header_time(&off) + 5.0, "the flight went on");
+    assert_eq!(pulse_counts(&later), pulse_counts(&off), "no pulse after control.law=off:\n{later}");
+    pane.keys(&["q", "q"]);
+    wait_for_file(&dir.path().join("exit.txt"));
+}
+
+#[test]
+fn a_rewind_flies_on_and_its_journal_replays_to_the_same_end_and_a_replay_waits_for_t() {
+    if !tmux_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let pane = Pane::start(
+        &format!("descent-rewind-{}", std::process::id()),
+        dir.path(),
+        120,
+        40,
+        &console_command(dir.path(), "bakry2022"),
+    );
+    pane.wait_for("the console running", |s| s.contains("RUNNING"));
+    pane.keys(&["+", "+", "+", "+"]);
+    pane.wait_for("t past 30 s", |s| header_time(s) > 30.0);
+    pane.keys(&["j", "x", "2", "b"]);
+    let rewound = pane.wait_for("the rewind", |s| s.contains("rewind 1: back") && s.contains("PAUSED"));
+    let landed = header_time(&rewound);
+    assert!(landed > 5.0, "{rewound}");
+    pane.keys(&["Space"]);
+    pane.wait_for("flying on", |s| header_time(s) > landed + 5.0);
+    pane.keys(&["q", "q"]);
+    assert_eq!(wait_for_file(&dir.path().join("exit.txt")).trim(), "1");
+    let journal = dir.path().join("run.journal.toml");
+    let text = std::fs::read_to_string(&journal).unwrap();
+    assert!(text.contains("[[rewind]]"), "the journal records the rewind:\n{text}");
+    let replay = Command::new(binary()).arg("replay").arg(&journal).arg("--no-record").output().unwrap();
+    let stderr = String::from_utf8_lossy(&replay.stderr);
+    assert!(stderr.contains("matches the journal's flight bit for bit"), "{stderr}");
+    drop(pane);
+
+    // The same journal in the console: flight keys wait for `t`.
+    let again = tempfile::tempdir().unwrap();
+    let command = format!(
+        "{} run --replay {} --record {}/replay.rrd; echo $? > {}/exit.txt; sleep 60",
+        binary().display(),
+        journal.display(),
+        again.path().display(),
+        again.path().display()
+    );
+    let pane =
+        Pane::start(&format!("descent-replay-{}", std::process::id()), again.path(), 120, 40, &command);
+    pane.wait_for("the replay", |s| s.contains("REPLAY"));
+    pane.keys(&["x"]);
+    pane.wait_for("a refusal", |s| s.contains("press t to take over"));
+    assert!(!pane.capture().contains(" FAIL"), "no jet failed before t");
+    pane.keys(&["t"]);
+    pane.wait_for("taken over", |s| s.contains("took over") && !s.contains(" REPLAY "));
+    pane.keys(&["x"]);
+    pane.wait_for("the jet failed", |s| s.contains(" FAIL"));
+    pane.keys(&["q", "q"]);
+    wait_for_file(&again.path().join("exit.txt"));
 }
 
 #[test]

@@ -23,6 +23,12 @@ pub trait Recorder: Observer {
     /// has a place for one.
     fn attach_document(&mut self, _name: &str, _text: &str) {}
 
+    /// The console went back in the flight (rewind number `number`, from `from_ns` to
+    /// `to_ns`): what was recorded after `to_ns` is an abandoned branch, and the flight
+    /// from `to_ns` on will be reported again. An output that can keep the branch apart
+    /// does (the Rerun recording); the default keeps everything as it was written.
+    fn rewind(&mut self, _number: usize, _from_ns: i64, _to_ns: i64) {}
+
     /// Writes what is buffered and closes the output; called once, after the run.
     fn finish(&mut self, summary: &Summary) -> std::io::Result<()>;
 

@@ -81,3 +81,28 @@ mod tests {
         assert!(table("nope.csv").is_none());
     }
 }
+
+#[cfg(test)]
+mod settable_tests {
+    #[test]
+    fn the_settable_keys_have_defaults_and_law_parameters_but_no_frozen_section() {
+        let scenario = crate::scenario::load("bakry2022", &[]).unwrap();
+        let keys = scenario.settable_keys();
+        for key in [
+            "control.law",
+            "control.period_s",
+            "integrator.rtol",
+            "control.a_alpha",
+            "control.deadband.alpha_outer_rad",
+        ] {
+            assert!(keys.iter().any(|k| k == key), "{key} missing from {keys:?}");
+        }
+        assert!(keys.iter().all(|k| !k.starts_with("entry.") && !k.starts_with("atmosphere.")), "{keys:?}");
+        for key in &keys {
+            let path = crate::scenario::KeyPath::parse(key).unwrap();
+            if let Some(value) = crate::scenario::raw_value(&scenario, &path) {
+                assert!(scenario.with_set(&path, value).is_ok(), "{key} is offered but refused");
+            }
+        }
+    }
+}

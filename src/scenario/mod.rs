@@ -240,6 +240,17 @@ pub fn raw_value(scenario: &Scenario, path: &KeyPath) -> Option<toml::Value> {
     doc::get(full.as_table()?, path).cloned()
 }
 
+/// The dotted paths of `table`'s leaves (arrays count as leaves), under `prefix`.
+fn collect_leaves(prefix: &str, table: &toml::Table, keys: &mut Vec<String>) {
+    for (name, value) in table {
+        let path = if prefix.is_empty() { name.clone() } else { format!("{prefix}.{name}") };
+        match value {
+            toml::Value::Table(inner) => collect_leaves(&path, inner, keys),
+            _ => keys.push(path),
+        }
+    }
+}
+
 /// Sections whose keys cannot change once a run has started.
 const FROZEN_SECTIONS: [&str; 6] = ["scenario", "atmosphere", "entry", "events", "dispersions", "attitude"];
 
@@ -295,6 +306,22 @@ impl Scenario {
     /// The scenario document with its overrides applied, as TOML text.
     pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
         toml::to_string(&self.document())
+    }
+
+    /// Every key a `set` may change during a run (defaults included), sorted: what the
+    /// console's `:` prompt completes.
+    pub fn settable_keys(&self) -> Vec<String> {
+        let mut keys = Vec::new();
+        collect_leaves("", &self.doc, &mut keys);
+        let raw: Option<raw::RawScenario> = toml::Value::Table(self.doc.clone()).try_into().ok();
+        if let Some(toml::Value::Table(full)) = raw.and_then(|r| toml::Value::try_from(&r).ok()) {
+            collect_leaves("", &full, &mut keys);
+        }
+        keys.retain(|k| !FROZEN_SECTIONS.contains(&k.split('.').next().unwrap_or_default()));
+        keys.extend(laws::parameter_keys().into_iter().map(String::from));
+        keys.sort();
+        keys.dedup();
+        keys
     }
 
     /// The altitude the run ends at: the parachute's, or the ground.

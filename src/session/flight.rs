@@ -31,8 +31,23 @@ pub struct Finished {
     pub output_error: Option<std::io::Error>,
 }
 
+/// What a rewind did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rewound {
+    /// Where the flight stood, and where it stands now (the first step end at or after
+    /// the asked time).
+    pub from_ns: i64,
+    pub to_ns: i64,
+    /// Operator commands after `to_ns` that were dropped.
+    pub discarded: usize,
+    /// How many rewinds this flight has had, this one included.
+    pub number: usize,
+}
+
 /// One flight and everything it writes to.
 pub struct Flight<V: Observer = ()> {
+    /// The scenario as the flight started, for re-flying it (a rewind).
+    initial: Scenario,
     sim: Sim,
     view: V,
     recorders: Vec<Box<dyn Recorder>>,
@@ -40,12 +55,22 @@ pub struct Flight<V: Observer = ()> {
     journal: Option<JournalFile>,
     /// Problems with the journal file, said once the flight is over.
     notes: Vec<String>,
+    rewinds: usize,
 }
 
 impl<V: Observer> Flight<V> {
     /// A flight of `scenario` at its entry state, reporting to `view` and `recorders`.
     pub fn new(scenario: Scenario, view: V, recorders: Vec<Box<dyn Recorder>>) -> Self {
-        Self { sim: Sim::new(scenario), view, recorders, replayer: None, journal: None, notes: Vec::new() }
+        Self {
+            initial: scenario.clone(),
+            sim: Sim::new(scenario),
+            view,
+            recorders,
+            replayer: None,
+            journal: None,
+            notes: Vec::new(),
+            rewinds: 0,
+        }
     }
 
     /// Replays `replayer`'s commands at their ticks.
@@ -134,10 +159,59 @@ impl<V: Observer> Flight<V> {
         Ok(())
     }
 
-    /// Ends the flight where it stands (a quit, an interrupt).
+    /// Goes back to `to_ns`: the flight is re-flown from its start with the operator's
+    /// commands up to `to_ns` (deterministic, so exactly as it was), reporting to `view`
+    /// (a fresh one: it sees the flight again from the start) but not to the recorders,
+    /// which saw it already. Later commands are dropped; the journal records the rewind
+    /// and from now on holds the final flight's commands. The operator flies on from the
+    /// first step end at or after `to_ns`.
+    pub fn rewind(&mut self, to_ns: i64, view: V) -> Result<Rewound, JournalError> {
+        let from_ns = self.sim.t_ns();
+        let to_ns = to_ns.clamp(0, from_ns);
+        let commands: Vec<(i64, Command)> =
+            self.sim.journal().iter().map(|e| (e.t_ns, e.command.clone())).collect();
+        let kept = commands.iter().take_while(|(t, _)| *t <= to_ns).count();
+        self.sim = Sim::new(self.initial.clone());
+        self.view = view;
+        self.replayer = Some(Replayer::first(&commands[..kept]));
+        let recorders = std::mem::take(&mut self.recorders);
+        let result = self.advance_to(to_ns, &Interrupt::never()).map(|_| ());
+        self.recorders = recorders;
+        self.replayer = None;
+        result?;
+        self.rewinds += 1;
+        let rewound = Rewound {
+            from_ns,
+            to_ns: self.sim.t_ns(),
+            discarded: commands.len() - kept,
+            number: self.rewinds,
+        };
+        for recorder in &mut self.recorders {
+            recorder.rewind(rewound.number, from_ns, rewound.to_ns);
+        }
+        if let Some(file) = &mut self.journal {
+            file.journal.rewinds.push(crate::sim::journal::Rewind {
+                from_ns,
+                to_ns: rewound.to_ns,
+                discarded: rewound.discarded,
+            });
+        }
+        self.write_journal();
+        Ok(rewound)
+    }
+
+    /// Ends the flight where it stands because a signal asked.
     pub fn interrupt(&mut self) {
         let mut feed = (&mut self.view, &mut self.recorders);
         self.sim.interrupt(&mut feed);
+    }
+
+    /// Ends the flight where it stands because the operator quit (journaled as a quit, so
+    /// its replay ends the same way).
+    pub fn quit(&mut self) {
+        let mut feed = (&mut self.view, &mut self.recorders);
+        self.sim.quit(&mut feed);
+        self.write_journal();
     }
 
     /// Ends the flight if it is still going, writes the journal (with the end a replay
@@ -209,10 +283,12 @@ impl<V: Observer> Flight<V> {
     fn write_journal(&mut self) {
         let Some(file) = &mut self.journal else { return };
         file.journal.record(self.sim.journal());
-        file.journal.interrupted_at_ns = match self.sim.status() {
-            Status::Ended(EndReason::Interrupted) => Some(self.sim.t_ns()),
+        let stopped_at = |reason: EndReason| match self.sim.status() {
+            Status::Ended(r) if *r == reason => Some(self.sim.t_ns()),
             _ => None,
         };
+        file.journal.interrupted_at_ns = stopped_at(EndReason::Interrupted);
+        file.journal.quit_at_ns = stopped_at(EndReason::Quit);
         let written = match file.journal.to_toml() {
             Ok(text) => std::fs::write(&file.path, text).map_err(|e| e.to_string()),
             Err(e) => Err(e.to_string()),

@@ -6,7 +6,8 @@ use crate::sim::{EndReason, Status, Summary};
 pub const EXIT_CODES: &str = "\
 Exit codes:
   0    run completed and criteria met
-  1    run completed, criteria not met (including ending at the ground or the time limit)
+  1    run completed, criteria not met (including ending at the ground or the time limit,
+       and an operator's quit of the console before deploy)
   2    something was wrong before the run started (usage, scenario, an unwritable output path)
   3    the run failed while running (divergence, I/O)
   130  interrupted (Ctrl-C / SIGINT / SIGTERM / SIGHUP / SIGQUIT)";

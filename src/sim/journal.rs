@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{Command, JournalEntry, Observer, Sim};
+use super::{Command, EndReason, JournalEntry, Observer, Sim};
 use crate::control::{ControlMode, JetFault, JetId};
 use crate::scenario::{KeyPath, Override, Scenario, ScenarioError, Source};
 
@@ -26,14 +26,30 @@ pub struct Journal {
     /// When the flight was flown (UTC, RFC 3339), for people.
     #[serde(default)]
     pub created: String,
-    /// The tick the flight ended at when the operator quit before its natural end.
+    /// The tick a signal (Ctrl-C, SIGTERM…) stopped the flight at, before its natural end.
     pub interrupted_at_ns: Option<i64>,
+    /// The tick the operator quit at, before the flight's natural end.
+    #[serde(default)]
+    pub quit_at_ns: Option<i64>,
+    /// The rewinds of the flight, in order: the commands here are the final flight's.
+    #[serde(default, rename = "rewind")]
+    pub rewinds: Vec<Rewind>,
     /// The scenario file's text, so the journal replays without it.
     pub scenario_toml: String,
     /// How the flight ended, so a replay can check itself against it.
     pub expected: Option<Expected>,
     #[serde(default, rename = "command")]
     pub commands: Vec<JournalLine>,
+}
+
+/// A rewind: at `from_ns` the operator went back to `to_ns`; the commands after `to_ns`
+/// (`discarded` of them) were dropped and the flight was flown on from there.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Rewind {
+    pub from_ns: i64,
+    pub to_ns: i64,
+    pub discarded: usize,
 }
 
 /// The end of the flown flight, to the bit: what a replay must reproduce.
@@ -206,6 +222,8 @@ impl Journal {
             overrides: scenario.overrides.iter().map(|o| o.text.clone()).collect(),
             created,
             interrupted_at_ns: None,
+            quit_at_ns: None,
+            rewinds: Vec::new(),
             scenario_toml: scenario.source.text.clone(),
             expected: None,
             commands: Vec::new(),
@@ -276,7 +294,8 @@ impl Journal {
 pub struct Replayer {
     commands: Vec<(i64, Command)>,
     next: usize,
-    interrupted_at_ns: Option<i64>,
+    /// Where and why the flown flight stopped early (a quit, a signal), if it did.
+    stop: Option<(i64, EndReason)>,
     /// The flown flight's end, if the journal recorded it.
     pub expected: Option<Expected>,
 }
@@ -286,14 +305,23 @@ impl Replayer {
         Ok(Self {
             commands: journal.parsed_commands()?,
             next: 0,
-            interrupted_at_ns: journal.interrupted_at_ns,
+            stop: journal
+                .quit_at_ns
+                .map(|t| (t, EndReason::Quit))
+                .or(journal.interrupted_at_ns.map(|t| (t, EndReason::Interrupted))),
             expected: journal.expected.clone(),
         })
     }
 
-    /// The tick of the next command (or of the recorded quit), if any remains.
+    /// The tick of the next command (or of the recorded early stop), if any remains.
     pub fn next_tick(&self) -> Option<i64> {
-        self.commands.get(self.next).map(|(t, _)| *t).or(self.interrupted_at_ns)
+        self.commands.get(self.next).map(|(t, _)| *t).or(self.stop.map(|(t, _)| t))
+    }
+
+    /// A replayer of `commands` and no early stop (a rewind re-flies the flight up to
+    /// where it goes back to with the commands it keeps).
+    pub fn first(commands: &[(i64, Command)]) -> Self {
+        Self { commands: commands.to_vec(), next: 0, stop: None, expected: None }
     }
 
     /// Whether every command has been applied.
@@ -326,8 +354,10 @@ impl Replayer {
             })?;
             self.next += 1;
         }
-        if self.is_done() && self.interrupted_at_ns.is_some_and(|t| sim.t_ns() >= t) {
-            sim.interrupt(observer);
+        match self.stop {
+            Some((t, EndReason::Quit)) if self.is_done() && sim.t_ns() >= t => sim.quit(observer),
+            Some((t, _)) if self.is_done() && sim.t_ns() >= t => sim.interrupt(observer),
+            _ => {}
         }
         Ok(())
     }
@@ -335,7 +365,7 @@ impl Replayer {
     /// Stops applying the journal (the operator takes over).
     pub fn take_over(&mut self) {
         self.next = self.commands.len();
-        self.interrupted_at_ns = None;
+        self.stop = None;
         self.expected = None;
     }
 }

@@ -257,16 +257,26 @@ impl Sim {
         }
         self.execute(&command, observer)?;
         self.log(observer, Level::Info, format!("operator: {}", command.describe()));
+        observer.command(self.t_ns, &command);
         self.journal.push(JournalEntry { t_ns: self.t_ns, command });
         self.settle_instant(observer);
         Ok(())
     }
 
-    /// Ends the run where it stands (Ctrl-C, the operator's quit).
+    /// Ends the run where it stands because a signal (Ctrl-C, SIGTERM…) asked.
     pub fn interrupt<O: Observer + ?Sized>(&mut self, observer: &mut O) {
+        self.end_early(EndReason::Interrupted, observer);
+    }
+
+    /// Ends the run where it stands because the operator quit.
+    pub fn quit<O: Observer + ?Sized>(&mut self, observer: &mut O) {
+        self.end_early(EndReason::Quit, observer);
+    }
+
+    fn end_early<O: Observer + ?Sized>(&mut self, reason: EndReason, observer: &mut O) {
         self.ensure_started(observer);
         if self.status == Status::Running {
-            self.finish(Status::Ended(EndReason::Interrupted), observer);
+            self.finish(Status::Ended(reason), observer);
         }
     }
 

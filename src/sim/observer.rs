@@ -1,6 +1,7 @@
 //! What a running simulation tells its drivers (push model, like ripgrep's `Sink`):
 //! samples at the output rate, every jet edge and firing exactly, and log lines.
 
+use super::Command;
 use crate::control::{JetId, Torque};
 use crate::model::{Environment, State};
 
@@ -92,6 +93,8 @@ pub trait Observer {
     fn jet_edge(&mut self, _edge: &JetEdge) {}
     fn firing(&mut self, _firing: &Firing) {}
     fn log(&mut self, _entry: &LogEntry) {}
+    /// An operator command took effect at `t_ns` (after its log line).
+    fn command(&mut self, _t_ns: i64, _command: &Command) {}
 }
 
 /// Observes nothing (the fastest run).
@@ -111,6 +114,9 @@ macro_rules! forward_observer {
         }
         fn log(&mut self, entry: &LogEntry) {
             (**self).log(entry)
+        }
+        fn command(&mut self, t_ns: i64, command: &Command) {
+            (**self).command(t_ns, command)
         }
     };
 }
@@ -141,6 +147,10 @@ impl<A: Observer, B: Observer> Observer for (A, B) {
         self.0.log(entry);
         self.1.log(entry);
     }
+    fn command(&mut self, t_ns: i64, command: &Command) {
+        self.0.command(t_ns, command);
+        self.1.command(t_ns, command);
+    }
 }
 
 /// Any number of observers.
@@ -156,5 +166,8 @@ impl<T: Observer> Observer for Vec<T> {
     }
     fn log(&mut self, entry: &LogEntry) {
         self.iter_mut().for_each(|o| o.log(entry));
+    }
+    fn command(&mut self, t_ns: i64, command: &Command) {
+        self.iter_mut().for_each(|o| o.command(t_ns, command));
     }
 }

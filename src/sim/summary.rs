@@ -15,6 +15,9 @@ pub enum EndReason {
     Parachute,
     Ground,
     TimeLimit,
+    /// The operator quit before the flight's natural end (the console's `q`).
+    Quit,
+    /// A signal (Ctrl-C, SIGTERM…) stopped the run.
     Interrupted,
 }
 
@@ -24,6 +27,7 @@ impl EndReason {
             EndReason::Parachute => "parachute deploy",
             EndReason::Ground => "ground reached",
             EndReason::TimeLimit => "time limit reached",
+            EndReason::Quit => "the operator quit",
             EndReason::Interrupted => "interrupted",
         }
     }
@@ -36,6 +40,7 @@ pub enum RunEnd {
     Parachute,
     Ground,
     TimeLimit,
+    Quit,
     Interrupted,
     Failed,
     Running,
@@ -48,6 +53,7 @@ impl RunEnd {
             RunEnd::Parachute => "parachute",
             RunEnd::Ground => "ground",
             RunEnd::TimeLimit => "time_limit",
+            RunEnd::Quit => "quit",
             RunEnd::Interrupted => "interrupted",
             RunEnd::Failed => "failed",
             RunEnd::Running => "running",
@@ -56,10 +62,11 @@ impl RunEnd {
 }
 
 impl RunEnd {
-    pub const ALL: [RunEnd; 6] = [
+    pub const ALL: [RunEnd; 7] = [
         RunEnd::Parachute,
         RunEnd::Ground,
         RunEnd::TimeLimit,
+        RunEnd::Quit,
         RunEnd::Interrupted,
         RunEnd::Failed,
         RunEnd::Running,
@@ -83,6 +90,7 @@ impl From<EndReason> for RunEnd {
             EndReason::Parachute => RunEnd::Parachute,
             EndReason::Ground => RunEnd::Ground,
             EndReason::TimeLimit => RunEnd::TimeLimit,
+            EndReason::Quit => RunEnd::Quit,
             EndReason::Interrupted => RunEnd::Interrupted,
         }
     }

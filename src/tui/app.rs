@@ -1,11 +1,19 @@
 //! The console's UI state and its update: an [`Action`] (from a key) changes the UI state
-//! and may ask the loop for an [`Effect`] (a simulation command, a pause, a restart…).
+//! and may ask the loop for an [`Effect`] (a simulation command, a pause, a rewind…).
 //! Pure: it reads the simulation but never steps it or does I/O.
 
-use crate::control::{JetId, Parameter};
+use super::prompt::{Edit, Prompt, PromptKind};
+use crate::control::{ControlMode, JetId, Parameter};
 use crate::integrate::{Method, ticks};
 use crate::scenario::{KeyPath, Override};
 use crate::sim::{Command, Sim};
+
+/// How far `b` goes back without a count (s of sim time).
+pub const REWIND_STEP_S: f64 = 10.0;
+/// Frames a status message stays on the key line (5 s at 30 fps).
+pub const STATUS_FRAMES: u32 = 150;
+/// What the console says to a flight command while a journal is being replayed.
+pub const TAKE_OVER_FIRST: &str = "replaying the journal: press t to take over";
 
 /// What the operator asked for.
 #[derive(Clone, Debug, PartialEq)]
@@ -21,10 +29,10 @@ pub enum Action {
     Finer,
     /// Double the fixed step, or loosen the tolerance tenfold.
     Coarser,
-    /// Bellman → off → manual → Bellman.
+    /// Every registered law → off → manual → the first law.
     CycleControl,
-    /// Manual mode: a pulse on a jet.
-    Fire(JetId),
+    /// A digit: a manual pulse (1–4 in manual mode) or a count for the next key (`3b`).
+    Digit(u32),
     /// Select the next jet for fault commands.
     NextJet,
     FailJet,
@@ -37,21 +45,29 @@ pub enum Action {
     /// Longer / shorter manual pulses.
     LongerPulse,
     ShorterPulse,
+    /// Go back in the flight (10 s, times the count).
+    Rewind,
     /// Open the prompt for a mark's note, or for `key=value`.
     OpenMark,
     OpenSet,
-    PromptChar(char),
-    PromptBackspace,
+    /// An edit of the prompt's line.
+    PromptEdit(Edit),
+    PromptComplete,
     PromptSubmit,
     PromptCancel,
     ZoomIn,
     ZoomOut,
     ToggleHelp,
+    /// Esc: closes the help or the quit question.
+    Dismiss,
     Restart,
     WriteScenario,
     /// Stop replaying a journal; the operator flies from here.
     TakeOver,
+    /// `q`: asks first while the flight is going.
     Quit,
+    /// Ctrl-C: stops at once, as a signal does.
+    Interrupt,
 }
 
 /// What the loop must do for an action.
@@ -63,10 +79,19 @@ pub enum Effect {
     StepOnce,
     Faster,
     Slower,
+    /// Back `seconds` of sim time; the operator flies on from there.
+    Rewind {
+        seconds: f64,
+    },
     Restart,
     WriteScenario,
     TakeOver,
+    /// The operator's quit (the flight ends as `quit`).
     Quit,
+    /// Ctrl-C (the flight ends as `interrupted`).
+    Interrupt,
+    /// Something the operator typed was refused: into the log as well as the key line.
+    Refused(String),
 }
 
 /// The chart window: the last so many seconds, or the whole flight.
@@ -85,13 +110,6 @@ const WINDOWS: [Window; 6] = [
     Window::Whole,
 ];
 
-/// A prompt line the operator is typing into.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Prompt {
-    Mark(String),
-    Set(String),
-}
-
 /// The parameters `w` cycles through and `{`/`}` halve and double: those of the law in
 /// command (or of the law `c` would put back in command while control is off or manual).
 pub fn tuned_parameters(sim: &Sim) -> &'static [Parameter] {
@@ -103,13 +121,23 @@ pub fn tuned_parameters(sim: &Sim) -> &'static [Parameter] {
 pub struct App {
     pub help: bool,
     pub prompt: Option<Prompt>,
+    /// Lines submitted at the `:` prompt, oldest first (↑/↓ browse them).
+    pub set_history: Vec<String>,
+    /// Key paths Tab completes at the `:` prompt.
+    pub completions: Vec<String>,
     pub window: Window,
     pub selected_jet: JetId,
     pub selected_weight: usize,
     /// Manual pulse length (ms).
     pub pulse_ms: u32,
-    /// A one-line message for the operator (errors, confirmations).
+    /// A one-line message for the operator (errors, confirmations); it clears itself.
     pub status: Option<String>,
+    /// Frames the status message has been shown.
+    pub status_age_frames: u32,
+    /// A count typed before a key (`3b`: back 30 s).
+    pub count: Option<u32>,
+    /// `q` was pressed mid-flight: `q` or `y` quits, any other key cancels.
+    pub confirm_quit: bool,
     pub paused: bool,
     pub replaying: bool,
     pub quitting: bool,
@@ -120,11 +148,16 @@ impl Default for App {
         Self {
             help: false,
             prompt: None,
+            set_history: Vec::new(),
+            completions: Vec::new(),
             window: Window::Last(60),
             selected_jet: JetId::RollPlus,
             selected_weight: 0,
             pulse_ms: 50,
             status: None,
+            status_age_frames: 0,
+            count: None,
+            confirm_quit: false,
             paused: false,
             replaying: false,
             quitting: false,
@@ -136,16 +169,85 @@ fn set(key: &str, value: toml::Value) -> Option<Effect> {
     KeyPath::parse(key).ok().map(|key| Effect::Sim(Command::Set { key, value }))
 }
 
+/// Whether `action` would change the flight (refused while a journal is replayed, so a
+/// replay stays the journal's flight until the operator takes over).
+fn changes_the_flight(action: &Action) -> bool {
+    matches!(
+        action,
+        Action::ToggleMethod
+            | Action::Finer
+            | Action::Coarser
+            | Action::CycleControl
+            | Action::Digit(_)
+            | Action::FailJet
+            | Action::StickJet
+            | Action::RestoreJet
+            | Action::WeightUp
+            | Action::WeightDown
+            | Action::Rewind
+            | Action::OpenMark
+            | Action::OpenSet
+    )
+}
+
 impl App {
+    /// Shows `text` on the key line for a while.
+    pub fn say(&mut self, text: impl Into<String>) {
+        self.status = Some(text.into());
+        self.status_age_frames = 0;
+    }
+
+    /// One frame has passed: an old status message clears.
+    pub fn tick(&mut self) {
+        if self.status.is_some() {
+            self.status_age_frames += 1;
+            if self.status_age_frames >= STATUS_FRAMES {
+                self.status = None;
+            }
+        }
+    }
+
     /// Applies `action`; `sim` is read for the values a command changes.
     pub fn update(&mut self, action: Action, sim: &Sim) -> Option<Effect> {
+        if action == Action::Interrupt {
+            self.prompt = None;
+            self.quitting = true;
+            return Some(Effect::Interrupt);
+        }
         if self.prompt.is_some() {
             return self.update_prompt(action);
         }
-        if self.help && !matches!(action, Action::ToggleHelp | Action::Quit) {
+        if self.help {
+            // Any key closes the help and does nothing else: `q` here must not quit.
             self.help = false;
             return None;
         }
+        if self.confirm_quit {
+            self.confirm_quit = false;
+            if action == Action::Quit {
+                return self.quit();
+            }
+            self.say("quit cancelled");
+            return None;
+        }
+        let count = match action {
+            Action::Digit(_) | Action::Rewind => self.count,
+            _ => self.count.take(),
+        };
+        if self.replaying && changes_the_flight(&action) {
+            self.count = None;
+            self.say(TAKE_OVER_FIRST);
+            return None;
+        }
+        self.update_flying(action, sim, count)
+    }
+
+    fn quit(&mut self) -> Option<Effect> {
+        self.quitting = true;
+        Some(Effect::Quit)
+    }
+
+    fn update_flying(&mut self, action: Action, sim: &Sim, count: Option<u32>) -> Option<Effect> {
         let scenario = sim.scenario();
         match action {
             Action::TogglePause => {
@@ -154,7 +256,7 @@ impl App {
             }
             Action::Step if self.paused => Some(Effect::StepOnce),
             Action::Step => {
-                self.status = Some("single step works while paused (Space)".into());
+                self.say("single step works while paused (Space)");
                 None
             }
             Action::Faster => Some(Effect::Faster),
@@ -166,27 +268,9 @@ impl App {
                 };
                 set("integrator.method", next.into())
             }
-            Action::Finer | Action::Coarser => {
-                let finer = action == Action::Finer;
-                match scenario.integrator.method {
-                    Method::Variable => {
-                        // On the decade grid (1e-5, 1e-6…), so repeated presses do not drift.
-                        let decade = scenario.integrator.tolerance.rtol.log10().round() as i32;
-                        let exponent = if finer { decade - 1 } else { decade + 1 };
-                        let rtol = format!("1e{exponent}").parse::<f64>().unwrap_or(1e-6);
-                        set("integrator.rtol", toml::Value::Float(rtol))
-                    }
-                    Method::Fixed | Method::Rk4 => {
-                        let step = crate::integrate::seconds(scenario.integrator.step_ns)
-                            * if finer { 0.5 } else { 2.0 };
-                        set("integrator.step_s", toml::Value::Float(step))
-                    }
-                }
-            }
+            Action::Finer | Action::Coarser => self.finer_or_coarser(action == Action::Finer, sim),
             Action::CycleControl => Some(Effect::Sim(Command::SetControl(sim.control_mode().next()))),
-            Action::Fire(jet) => {
-                Some(Effect::Sim(Command::Fire { jet, duration_ns: ticks(f64::from(self.pulse_ms) * 1e-3) }))
-            }
+            Action::Digit(digit) => self.digit(digit, sim, count),
             Action::NextJet => {
                 let next = (self.selected_jet.index() + 1) % JetId::ALL.len();
                 self.selected_jet = JetId::ALL[next];
@@ -213,28 +297,27 @@ impl App {
                 self.pulse_ms = (self.pulse_ms / 2).max(10);
                 None
             }
+            Action::Rewind => {
+                self.count = None;
+                Some(Effect::Rewind { seconds: REWIND_STEP_S * f64::from(count.unwrap_or(1)) })
+            }
             Action::OpenMark => {
-                self.prompt = Some(Prompt::Mark(String::new()));
+                self.prompt = Some(Prompt::new(PromptKind::Mark));
                 None
             }
             Action::OpenSet => {
-                self.prompt = Some(Prompt::Set(String::new()));
+                self.prompt = Some(Prompt::new(PromptKind::Set));
                 None
             }
             Action::ZoomIn | Action::ZoomOut => {
-                let i = WINDOWS.iter().position(|w| *w == self.window).unwrap_or(1);
-                let j = if action == Action::ZoomIn {
-                    i.saturating_sub(1)
-                } else {
-                    (i + 1).min(WINDOWS.len() - 1)
-                };
-                self.window = WINDOWS[j];
+                self.zoom(action == Action::ZoomIn);
                 None
             }
             Action::ToggleHelp => {
-                self.help = !self.help;
+                self.help = true;
                 None
             }
+            Action::Dismiss => None,
             Action::Restart => Some(Effect::Restart),
             Action::WriteScenario => Some(Effect::WriteScenario),
             Action::TakeOver if self.replaying => {
@@ -242,18 +325,57 @@ impl App {
                 Some(Effect::TakeOver)
             }
             Action::TakeOver => {
-                self.status =
-                    Some("t takes over from a replayed journal; this flight is not a replay".into());
+                self.say("t takes over from a replayed journal; this flight is not a replay");
                 None
             }
+            // After the flight there is nothing to lose: `q` closes at once.
+            Action::Quit if !sim.is_running() => self.quit(),
             Action::Quit => {
-                self.quitting = true;
-                Some(Effect::Quit)
-            }
-            Action::PromptChar(_) | Action::PromptBackspace | Action::PromptSubmit | Action::PromptCancel => {
+                self.confirm_quit = true;
                 None
+            }
+            Action::Interrupt
+            | Action::PromptEdit(_)
+            | Action::PromptComplete
+            | Action::PromptSubmit
+            | Action::PromptCancel => None,
+        }
+    }
+
+    fn finer_or_coarser(&self, finer: bool, sim: &Sim) -> Option<Effect> {
+        let integrator = &sim.scenario().integrator;
+        match integrator.method {
+            Method::Variable => {
+                // On the decade grid (1e-5, 1e-6…), so repeated presses do not drift.
+                let decade = integrator.tolerance.rtol.log10().round() as i32;
+                let exponent = if finer { decade - 1 } else { decade + 1 };
+                let rtol = format!("1e{exponent}").parse::<f64>().unwrap_or(1e-6);
+                set("integrator.rtol", toml::Value::Float(rtol))
+            }
+            Method::Fixed | Method::Rk4 => {
+                let step = crate::integrate::seconds(integrator.step_ns) * if finer { 0.5 } else { 2.0 };
+                set("integrator.step_s", toml::Value::Float(step))
             }
         }
+    }
+
+    /// In manual mode 1–4 fire their jets; otherwise digits make a count for the next key.
+    fn digit(&mut self, digit: u32, sim: &Sim, count: Option<u32>) -> Option<Effect> {
+        let jet = usize::try_from(digit).ok().and_then(|d| d.checked_sub(1)).and_then(|i| JetId::ALL.get(i));
+        if let (ControlMode::Manual, Some(&jet)) = (sim.control_mode(), jet) {
+            self.count = None;
+            let duration_ns = ticks(f64::from(self.pulse_ms) * 1e-3);
+            return Some(Effect::Sim(Command::Fire { jet, duration_ns }));
+        }
+        let next = count.unwrap_or(0).saturating_mul(10).saturating_add(digit).min(999);
+        self.count = Some(next).filter(|&n| n > 0);
+        None
+    }
+
+    fn zoom(&mut self, shorter: bool) {
+        let i = WINDOWS.iter().position(|w| *w == self.window).unwrap_or(1);
+        let j = if shorter { i.saturating_sub(1) } else { (i + 1).min(WINDOWS.len() - 1) };
+        self.window = WINDOWS[j];
     }
 
     /// The parameter `{`/`}` act on.
@@ -267,42 +389,63 @@ impl App {
     }
 
     fn update_prompt(&mut self, action: Action) -> Option<Effect> {
-        let buffer = match self.prompt.as_mut()? {
-            Prompt::Mark(text) | Prompt::Set(text) => text,
-        };
+        let prompt = self.prompt.as_mut()?;
         match action {
-            Action::PromptChar(c) => {
-                if buffer.len() < 200 {
-                    buffer.push(c);
-                }
+            Action::PromptEdit(edit) => {
+                let history = if prompt.kind == PromptKind::Set { self.set_history.as_slice() } else { &[] };
+                prompt.edit(edit, history);
                 None
             }
-            Action::PromptBackspace => {
-                buffer.pop();
+            Action::PromptComplete if prompt.kind == PromptKind::Set => {
+                let matches = prompt.complete(&self.completions);
+                if !matches.is_empty() {
+                    let shown: Vec<&str> = matches.iter().take(6).map(String::as_str).collect();
+                    let more = if matches.len() > 6 {
+                        format!(" (+{} more)", matches.len() - 6)
+                    } else {
+                        String::new()
+                    };
+                    self.say(format!("{}{more}", shown.join("  ")));
+                }
                 None
             }
             Action::PromptCancel => {
                 self.prompt = None;
                 None
             }
-            Action::PromptSubmit => match self.prompt.take()? {
-                Prompt::Mark(note) => Some(Effect::Sim(Command::Mark { note: note.trim().to_string() })),
-                Prompt::Set(text) => match Override::parse(text.trim()) {
-                    Ok(o) => Some(Effect::Sim(Command::Set { key: o.path, value: o.value })),
-                    Err(e) => {
-                        self.status = Some(e.to_string());
-                        None
-                    }
-                },
-            },
-            // Ctrl-C still quits from a prompt.
-            Action::Quit => {
-                self.prompt = None;
-                self.quitting = true;
-                Some(Effect::Quit)
+            Action::PromptSubmit => {
+                let prompt = self.prompt.take()?;
+                let text = prompt.text.trim().to_string();
+                match prompt.kind {
+                    PromptKind::Mark => Some(Effect::Sim(Command::Mark { note: text })),
+                    PromptKind::Set => self.submit_set(text),
+                }
             }
             _ => None,
         }
+    }
+
+    /// A `:` line: `rewind [SECONDS]` or `key=value`.
+    fn submit_set(&mut self, text: String) -> Option<Effect> {
+        if text.is_empty() {
+            return None;
+        }
+        if self.set_history.last() != Some(&text) {
+            self.set_history.push(text.clone());
+        }
+        if let Some(rest) = text.strip_prefix("rewind").filter(|r| r.is_empty() || r.starts_with(' ')) {
+            return Some(match rest.trim() {
+                "" => Effect::Rewind { seconds: REWIND_STEP_S },
+                n => match n.parse::<f64>() {
+                    Ok(seconds) if seconds.is_finite() && seconds > 0.0 => Effect::Rewind { seconds },
+                    _ => Effect::Refused(format!("rewind takes seconds > 0, e.g. `rewind 30`, not `{n}`")),
+                },
+            });
+        }
+        Some(match Override::parse(&text) {
+            Ok(o) => Effect::Sim(Command::Set { key: o.path, value: o.value }),
+            Err(e) => Effect::Refused(e.to_string()),
+        })
     }
 }
 
@@ -372,32 +515,146 @@ mod tests {
         assert_eq!(effect, Some(Effect::Sim(Command::Set { key, value: toml::Value::Float(0.0002) })));
     }
 
+    fn type_in(app: &mut App, sim: &Sim, text: &str) {
+        for c in text.chars() {
+            assert_eq!(app.update(Action::PromptEdit(Edit::Insert(c)), sim), None);
+        }
+    }
+
     #[test]
     fn prompts_collect_text_and_submit_a_command() {
         let (mut app, sim) = (App::default(), sim());
         app.update(Action::OpenMark, &sim);
-        for c in "gust".chars() {
-            assert_eq!(app.update(Action::PromptChar(c), &sim), None);
-        }
-        app.update(Action::PromptBackspace, &sim);
+        type_in(&mut app, &sim, "gust");
+        app.update(Action::PromptEdit(Edit::Backspace), &sim);
         assert_eq!(
             app.update(Action::PromptSubmit, &sim),
             Some(Effect::Sim(Command::Mark { note: "gus".into() }))
         );
         assert_eq!(app.prompt, None);
         app.update(Action::OpenSet, &sim);
-        for c in "control.a_alpha=8".chars() {
-            app.update(Action::PromptChar(c), &sim);
-        }
+        type_in(&mut app, &sim, "control.a_alpha=8");
         let key = KeyPath::parse("control.a_alpha").unwrap();
         assert_eq!(
             app.update(Action::PromptSubmit, &sim),
             Some(Effect::Sim(Command::Set { key, value: 8.into() }))
         );
         app.update(Action::OpenSet, &sim);
-        app.update(Action::PromptChar('x'), &sim);
-        assert_eq!(app.update(Action::PromptSubmit, &sim), None, "no `=`: an error message, no command");
-        assert!(app.status.as_deref().unwrap_or("").contains("KEY=VALUE"));
+        app.update(Action::PromptEdit(Edit::Insert('x')), &sim);
+        let Some(Effect::Refused(why)) = app.update(Action::PromptSubmit, &sim) else {
+            panic!("no `=`: refused, for the log")
+        };
+        assert!(why.contains("KEY=VALUE"), "{why}");
+    }
+
+    #[test]
+    fn the_set_prompt_remembers_lines_and_completes_keys() {
+        let (mut app, sim) = (App::default(), sim());
+        app.completions = vec!["control.law".into(), "control.period_s".into()];
+        app.update(Action::OpenSet, &sim);
+        type_in(&mut app, &sim, "control.l");
+        app.update(Action::PromptComplete, &sim);
+        assert_eq!(app.prompt.as_ref().unwrap().text, "control.law=");
+        type_in(&mut app, &sim, "off");
+        app.update(Action::PromptSubmit, &sim);
+        app.update(Action::OpenSet, &sim);
+        app.update(Action::PromptEdit(Edit::Older), &sim);
+        assert_eq!(app.prompt.as_ref().unwrap().text, "control.law=off");
+    }
+
+    #[test]
+    fn rewind_goes_back_ten_seconds_times_the_count() {
+        let (mut app, sim) = (App::default(), sim());
+        assert_eq!(app.update(Action::Rewind, &sim), Some(Effect::Rewind { seconds: 10.0 }));
+        app.update(Action::Digit(3), &sim);
+        assert_eq!(app.count, Some(3));
+        assert_eq!(app.update(Action::Rewind, &sim), Some(Effect::Rewind { seconds: 30.0 }));
+        assert_eq!(app.count, None);
+        app.update(Action::Digit(2), &sim);
+        app.update(Action::ZoomIn, &sim);
+        assert_eq!(app.count, None, "another key drops the count");
+        app.update(Action::OpenSet, &sim);
+        type_in(&mut app, &sim, "rewind 45");
+        assert_eq!(app.update(Action::PromptSubmit, &sim), Some(Effect::Rewind { seconds: 45.0 }));
+        app.update(Action::OpenSet, &sim);
+        type_in(&mut app, &sim, "rewind -3");
+        assert!(matches!(app.update(Action::PromptSubmit, &sim), Some(Effect::Refused(_))));
+    }
+
+    #[test]
+    fn digits_fire_in_manual_mode_only() {
+        let (mut app, mut sim) = (App::default(), sim());
+        sim.apply(Command::SetControl(ControlMode::Manual), &mut ()).unwrap();
+        let duration_ns = ticks(0.05);
+        assert_eq!(
+            app.update(Action::Digit(3), &sim),
+            Some(Effect::Sim(Command::Fire { jet: JetId::TransversePlus, duration_ns }))
+        );
+        assert_eq!(app.update(Action::Digit(7), &sim), None);
+        assert_eq!(app.count, Some(7), "5-9 count even in manual mode");
+    }
+
+    #[test]
+    fn q_asks_first_mid_flight_and_any_other_key_cancels() {
+        let (mut app, sim) = (App::default(), sim());
+        assert_eq!(app.update(Action::Quit, &sim), None);
+        assert!(app.confirm_quit && !app.quitting);
+        assert_eq!(app.update(Action::Faster, &sim), None, "the cancelling key does nothing else");
+        assert!(!app.confirm_quit && !app.quitting);
+        app.update(Action::Quit, &sim);
+        assert_eq!(app.update(Action::Quit, &sim), Some(Effect::Quit));
+        assert!(app.quitting);
+    }
+
+    #[test]
+    fn q_on_the_help_only_closes_it_and_ctrl_c_stops_at_once() {
+        let (mut app, sim) = (App::default(), sim());
+        app.update(Action::ToggleHelp, &sim);
+        assert_eq!(app.update(Action::Quit, &sim), None);
+        assert!(!app.help && !app.quitting && !app.confirm_quit);
+        app.update(Action::ToggleHelp, &sim);
+        assert_eq!(app.update(Action::Dismiss, &sim), None);
+        assert!(!app.help);
+        app.update(Action::OpenSet, &sim);
+        assert_eq!(app.update(Action::Interrupt, &sim), Some(Effect::Interrupt));
+        assert!(app.quitting);
+    }
+
+    #[test]
+    fn after_the_flight_q_quits_at_once() {
+        let (mut app, mut sim) = (App::default(), sim());
+        sim.interrupt(&mut ());
+        assert_eq!(app.update(Action::Quit, &sim), Some(Effect::Quit));
+    }
+
+    #[test]
+    fn a_replay_refuses_flight_commands_until_t_but_keeps_the_view_keys() {
+        let (mut app, sim) = (App { replaying: true, ..App::default() }, sim());
+        for action in
+            [Action::FailJet, Action::OpenSet, Action::CycleControl, Action::Rewind, Action::WeightUp]
+        {
+            assert_eq!(app.update(action.clone(), &sim), None, "{action:?}");
+            assert_eq!(app.status.as_deref(), Some(TAKE_OVER_FIRST));
+            assert_eq!(app.prompt, None);
+        }
+        assert_eq!(app.update(Action::Faster, &sim), Some(Effect::Faster));
+        assert_eq!(app.update(Action::TogglePause, &sim), Some(Effect::Pause));
+        app.update(Action::ZoomOut, &sim);
+        assert_eq!(app.window, Window::Last(120));
+        assert_eq!(app.update(Action::TakeOver, &sim), Some(Effect::TakeOver));
+        assert!(matches!(app.update(Action::FailJet, &sim), Some(Effect::Sim(_))));
+    }
+
+    #[test]
+    fn a_status_message_clears_itself() {
+        let mut app = App::default();
+        app.say("hello");
+        for _ in 0..STATUS_FRAMES - 1 {
+            app.tick();
+        }
+        assert!(app.status.is_some());
+        app.tick();
+        assert_eq!(app.status, None);
     }
 
     #[test]

@@ -6,7 +6,7 @@ use std::collections::VecDeque;
 
 use crate::control::JetId;
 use crate::integrate::seconds;
-use crate::sim::{JetEdge, Level, LogEntry, Observer, Sample};
+use crate::sim::{Command, JetEdge, Level, LogEntry, Observer, Sample};
 
 /// Points kept per chart series (at the 0.05 s minimum spacing: 1000 s of flight).
 pub const HISTORY_POINTS: usize = 20_000;
@@ -16,6 +16,8 @@ pub const HISTORY_SPACING_S: f64 = 0.05;
 pub const STRIP_INTERVALS: usize = 4_096;
 /// Log lines kept.
 pub const LOG_LINES: usize = 500;
+/// Marks (and rewinds) kept for the charts.
+pub const MARKS: usize = 500;
 
 /// A FIFO that drops its oldest element when full.
 #[derive(Clone, Debug)]
@@ -88,12 +90,26 @@ pub struct LogLine {
     pub text: String,
 }
 
+/// A vertical tick on the charts: an operator's mark, or where a rewind went back to.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tick {
+    pub time_s: f64,
+    pub kind: TickKind,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum TickKind {
+    Mark(String),
+    Rewind,
+}
+
 /// The console's copy of a flight.
 #[derive(Clone, Debug)]
 pub struct History {
     pub history: Ring<Point>,
     pub strips: [Ring<Interval>; 4],
     pub log: Ring<LogLine>,
+    pub ticks: Ring<Tick>,
     /// The latest sample (drawn as the present state).
     pub latest: Option<Sample>,
     /// Tick of the last history point (spacing is measured on the integer clock).
@@ -106,6 +122,7 @@ impl Default for History {
             history: Ring::new(HISTORY_POINTS),
             strips: std::array::from_fn(|_| Ring::new(STRIP_INTERVALS)),
             log: Ring::new(LOG_LINES),
+            ticks: Ring::new(MARKS),
             latest: None,
             last_point_ns: None,
         }
@@ -155,6 +172,12 @@ impl Observer for History {
 
     fn log(&mut self, entry: &LogEntry) {
         self.note(seconds(entry.t_ns), entry.level, entry.text.clone());
+    }
+
+    fn command(&mut self, t_ns: i64, command: &Command) {
+        if let Command::Mark { note } = command {
+            self.ticks.push(Tick { time_s: seconds(t_ns), kind: TickKind::Mark(note.clone()) });
+        }
     }
 }
 

@@ -8,6 +8,7 @@ pub mod app;
 pub mod history;
 pub mod input;
 pub mod pacer;
+pub mod prompt;
 mod terminal;
 pub mod view;
 mod write_scenario;
@@ -26,10 +27,10 @@ use crate::session::options::OutputOptions;
 use crate::session::outputs::{self, RecordByDefault};
 use crate::session::{Failure, Flight, Interrupt, Outcome, interrupt, print, say};
 use crate::sim::Level;
-use crate::sim::journal::Replayer;
+use crate::sim::journal::{Expected, Replayer};
 use app::{Action, App, Effect};
-use history::History;
-use pacer::Pacer;
+use history::{History, Tick, TickKind};
+use pacer::{PaceMeter, Pacer};
 use view::{Pace, Screen, Theme};
 
 /// A frame every 33 ms (30 fps).
@@ -76,6 +77,9 @@ struct Session {
     recording_label: String,
     recording_path: Option<PathBuf>,
     notes: Vec<String>,
+    /// While a journal is replayed: the end it recorded (None: it has none, the flight
+    /// was killed), said once the replay ends.
+    replay_expected: Option<Option<Expected>>,
 }
 
 impl Session {
@@ -110,8 +114,14 @@ impl Session {
         if let Some(replayer) = replayer {
             flight = flight.replaying(replayer);
         }
-        let mut session =
-            Self { flight, recording_label, recording_path: outputs.recording_path, notes: outputs.notes };
+        let replay_expected = flight.is_replaying().then(|| flight.expected().cloned());
+        let mut session = Self {
+            flight,
+            recording_label,
+            recording_path: outputs.recording_path,
+            notes: outputs.notes,
+            replay_expected,
+        };
         // Start the flight (the entry sample, the commands due at t = 0).
         session.advance_to(0);
         Ok(session)
@@ -124,6 +134,28 @@ impl Session {
             let note = format!("journal stopped: {e}; you have the controls");
             self.flight.view_mut().note(time_s, Level::Error, note);
         }
+    }
+
+    /// Once a replayed flight has ended: whether it matched the journal's recorded end.
+    fn replay_verdict(&mut self) -> Option<(Level, String)> {
+        if self.flight.sim().is_running() {
+            return None;
+        }
+        let expected = self.replay_expected.take()?;
+        let summary = self.flight.sim().summary();
+        Some(match expected {
+            None => (
+                Level::Warning,
+                "replay over: the journal recorded no end (its flight was killed), nothing to check".into(),
+            ),
+            Some(expected) => match expected.differences(&summary).as_slice() {
+                [] => (Level::Info, "replay over: it matches the journal's recorded end bit for bit".into()),
+                differences => (
+                    Level::Error,
+                    format!("replay over: it differs from the journal: {}", differences.join("; ")),
+                ),
+            },
+        })
     }
 
     /// Ends the flight where it stands, writes the journal and closes the recorders.
@@ -157,8 +189,7 @@ struct Console {
     pacer: Pacer,
     clock: Instant,
     theme: Theme,
-    margin: Option<f64>,
-    behind: bool,
+    meter: PaceMeter,
     finished_notes: Vec<String>,
 }
 
@@ -167,7 +198,8 @@ impl Console {
         let replaying = replayer.is_some();
         let session = Session::start(scenario, &output, replayer, None)?;
         let clock = Instant::now();
-        let app = App { replaying, ..App::default() };
+        let completions = session.flight.sim().scenario().settable_keys();
+        let app = App { replaying, completions, ..App::default() };
         Ok(Self {
             pacer: Pacer::new(0.0, session.flight.sim().t_ns()),
             session,
@@ -177,8 +209,7 @@ impl Console {
             output,
             clock,
             theme: Theme::from_env(),
-            margin: None,
-            behind: false,
+            meter: PaceMeter::default(),
             finished_notes: Vec::new(),
         })
     }
@@ -191,6 +222,12 @@ impl Console {
         while !self.app.quitting {
             let frame_start = self.now_s();
             self.advance(frame_start);
+            self.app.tick();
+            if let Some((level, text)) = self.session.replay_verdict() {
+                self.log(level, text.clone());
+                self.app.say(text);
+                self.app.replaying = false;
+            }
             // SIGTERM/SIGHUP, or a terminal that went away: close down cleanly.
             if terminal::hung_up() || self.input.disconnected() {
                 self.terminal_gone = true;
@@ -208,8 +245,8 @@ impl Console {
         Ok(())
     }
 
-    /// Steps toward the pacer's target within the frame's budget, and measures how much
-    /// faster than the asked warp the machine could go.
+    /// Steps toward the pacer's target within the frame's budget, and tells the pace meter
+    /// how it went.
     fn advance(&mut self, now_s: f64) {
         let Some(target) = self.pacer.target_ns(now_s) else { return };
         if !self.session.flight.sim().is_running() {
@@ -228,13 +265,16 @@ impl Console {
             }
         }
         let compute_s = self.now_s() - compute_start;
-        let advanced_s = (self.session.flight.sim().t_ns() - start_ns) as f64 * 1e-9;
-        if compute_s > 0.0 && advanced_s > 0.0 {
-            let rate = advanced_s / compute_s;
-            let margin = self.pacer.warp().map_or(rate, |warp| rate / warp);
-            self.margin = Some(self.margin.map_or(margin, |m| 0.8 * m + 0.2 * margin));
-        }
-        self.behind = self.pacer.settle(self.now_s(), self.session.flight.sim().t_ns());
+        let sim_ns = self.session.flight.sim().t_ns();
+        let advanced_s = (sim_ns - start_ns) as f64 * 1e-9;
+        let speed = (compute_s > 0.0 && advanced_s > 0.0).then(|| advanced_s / compute_s);
+        let dropped = self.pacer.settle(self.now_s(), sim_ns);
+        self.meter.frame(self.now_s(), sim_ns, self.pacer.warp(), dropped, speed);
+    }
+
+    fn log(&mut self, level: Level, text: impl Into<String>) {
+        let time_s = self.session.flight.sim().time_s();
+        self.session.flight.view_mut().note(time_s, level, text);
     }
 
     fn handle_input(&mut self, deadline_s: f64) -> std::io::Result<()> {
@@ -258,51 +298,104 @@ impl Console {
     }
 
     fn act(&mut self, action: Action) {
-        self.app.status = None;
         let Some(effect) = self.app.update(action, self.session.flight.sim()) else { return };
         let (now, t) = (self.now_s(), self.session.flight.sim().t_ns());
         match effect {
             Effect::Sim(command) => {
                 if let Err(e) = self.session.flight.apply(command) {
-                    self.app.status = Some(e.to_string());
+                    self.refuse(format!("refused: {e}"));
                 }
             }
-            Effect::Pause => self.pacer.pause(),
+            Effect::Pause => {
+                self.pacer.pause();
+                self.meter.reset();
+            }
             Effect::Resume => self.pacer.resume(now, t),
             Effect::StepOnce => {
                 let period_ns = self.session.flight.sim().scenario().control.period_ns;
                 self.session.advance_to(t.saturating_add(period_ns));
             }
-            Effect::Faster => self.pacer.faster(now, t),
-            Effect::Slower => self.pacer.slower(now, t),
-            Effect::Restart => self.restart(),
-            Effect::WriteScenario => {
-                let (level, text) = match write_scenario::write_scenario(self.session.flight.sim()) {
-                    Ok(path) => (
-                        Level::Info,
-                        format!(
-                            "scenario written to {} (it loads: descent check {})",
-                            path.display(),
-                            path.display()
-                        ),
-                    ),
-                    Err(e) => (Level::Error, format!("cannot write the scenario: {e}")),
-                };
-                // In the log as well as on the key line: the status line does not stay.
-                let time_s = self.session.flight.sim().time_s();
-                self.session.flight.view_mut().note(time_s, level, text.clone());
-                self.app.status = Some(text);
+            Effect::Faster | Effect::Slower => {
+                if effect == Effect::Faster {
+                    self.pacer.faster(now, t);
+                } else {
+                    self.pacer.slower(now, t);
+                }
+                self.meter.reset();
             }
+            Effect::Rewind { seconds } => self.rewind(seconds),
+            Effect::Restart => self.restart(),
+            Effect::WriteScenario => self.write_scenario(),
             Effect::TakeOver => {
                 self.session.flight.take_over();
-                let time_s = self.session.flight.sim().time_s();
-                self.session.flight.view_mut().note(
-                    time_s,
-                    Level::Info,
-                    "operator took over from the journal",
-                );
+                self.session.replay_expected = None;
+                self.log(Level::Info, "operator took over from the journal");
             }
-            Effect::Quit => {}
+            Effect::Quit => self.session.flight.quit(),
+            Effect::Interrupt => self.session.flight.interrupt(),
+            Effect::Refused(why) => self.refuse(why),
+        }
+    }
+
+    /// What the operator typed was refused: on the key line and kept in the log.
+    fn refuse(&mut self, why: String) {
+        self.log(Level::Error, why.clone());
+        self.app.say(why);
+    }
+
+    fn write_scenario(&mut self) {
+        let (level, text) = match write_scenario::write_scenario(self.session.flight.sim()) {
+            Ok(path) => (
+                Level::Info,
+                format!(
+                    "scenario written to {} (it loads: descent check {})",
+                    path.display(),
+                    path.display()
+                ),
+            ),
+            Err(e) => (Level::Error, format!("cannot write the scenario: {e}")),
+        };
+        // In the log as well as on the key line: the status line does not stay.
+        self.log(level, text.clone());
+        self.app.say(text);
+    }
+
+    /// Back `seconds` of sim time: the flight is re-flown from the journal up to there and
+    /// lands paused, with the operator at the controls.
+    fn rewind(&mut self, seconds: f64) {
+        let t_ns = self.session.flight.sim().t_ns();
+        let to_ns = t_ns.saturating_sub(crate::integrate::ticks(seconds)).max(0);
+        let earlier: Vec<Tick> = self
+            .session
+            .flight
+            .view()
+            .ticks
+            .iter()
+            .filter(|tick| tick.kind == TickKind::Rewind && tick.time_s <= crate::integrate::seconds(to_ns))
+            .cloned()
+            .collect();
+        let started = Instant::now();
+        match self.session.flight.rewind(to_ns, History::default()) {
+            Ok(rewound) => {
+                let took_ms = started.elapsed().as_secs_f64() * 1e3;
+                let (from_s, to_s) =
+                    (crate::integrate::seconds(rewound.from_ns), crate::integrate::seconds(rewound.to_ns));
+                let view = self.session.flight.view_mut();
+                for tick in earlier {
+                    view.ticks.push(tick);
+                }
+                view.ticks.push(Tick { time_s: to_s, kind: TickKind::Rewind });
+                let text = format!(
+                    "rewind {}: back from {from_s:.2} s to {to_s:.2} s, {} later command(s) dropped (re-flown in {took_ms:.0} ms); paused, Space flies on",
+                    rewound.number, rewound.discarded
+                );
+                self.log(Level::Warning, text);
+                self.app.say(format!("back at t = {to_s:.2} s, paused: Space flies on from here"));
+                self.app.paused = true;
+                self.pacer.pause();
+                self.meter.reset();
+            }
+            Err(e) => self.refuse(format!("cannot rewind: {e}")),
         }
     }
 
@@ -313,7 +406,7 @@ impl Console {
             match crate::scenario::from_source((*scenario.source).clone(), &self.initial_overrides()) {
                 Ok(s) => s,
                 Err(e) => {
-                    self.app.status = Some(format!("cannot restart: {e}"));
+                    self.refuse(format!("cannot restart: {e}"));
                     return;
                 }
             };
@@ -326,13 +419,16 @@ impl Console {
         match Session::start(initial, &output, None, Some("restarted")) {
             Ok(session) => {
                 self.session = session;
-                self.app = App { paused: self.app.paused, ..App::default() };
+                let completions = std::mem::take(&mut self.app.completions);
+                let set_history = std::mem::take(&mut self.app.set_history);
+                self.app = App { paused: self.app.paused, completions, set_history, ..App::default() };
+                self.meter.reset();
                 self.pacer = Pacer::new(self.now_s(), 0);
                 if self.app.paused {
                     self.pacer.pause();
                 }
             }
-            Err(e) => self.app.status = Some(format!("cannot restart: {}", e.error)),
+            Err(e) => self.app.say(format!("cannot restart: {}", e.error)),
         }
     }
 
@@ -347,7 +443,7 @@ impl Console {
             sim: self.session.flight.sim(),
             flight: self.session.flight.view(),
             recording: &self.session.recording_label,
-            pace: Pace { warp, behind: self.behind, margin: self.margin },
+            pace: Pace { warp, reading: self.meter.reading(self.pacer.warp(), self.pacer.paused()) },
             theme: self.theme,
         }
     }

@@ -1,6 +1,8 @@
 //! Wall clock → target simulation time, at a warp factor: pausing and resuming never
 //! cause a catch-up sprint, and a machine that cannot keep up drops the backlog instead
-//! of accumulating it.
+//! of accumulating it. The [`PaceMeter`] says how the machine is keeping up.
+
+use std::collections::VecDeque;
 
 /// The warp factors the operator steps through; the last step is "max".
 pub const WARPS: [f64; 13] = [0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0];
@@ -93,6 +95,89 @@ impl Pacer {
     }
 }
 
+/// Wall time the achieved rate is measured over (s).
+const RATE_WINDOW_S: f64 = 1.0;
+/// Wall time the machine must keep up before `BEHIND` clears (s): one bad frame in eight
+/// must not make it blink.
+const BEHIND_HOLD_S: f64 = 2.0;
+/// Below this fraction of the asked warp, over a whole window, the machine is behind.
+const BEHIND_FRACTION: f64 = 0.9;
+
+/// What the header says about the pace.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PaceReading {
+    /// Paused, or not measured yet.
+    Quiet,
+    /// Keeping the warp, with this much to spare (computing speed over the asked warp).
+    Margin(f64),
+    /// Not keeping the warp: the achieved rate (sim s per wall s).
+    Behind(f64),
+    /// At "max": the achieved rate.
+    Achieved(f64),
+}
+
+/// How well the simulation keeps the asked warp: the achieved rate over the last second,
+/// a `BEHIND` latch with hysteresis, and the margin (how much faster it could go).
+#[derive(Clone, Debug, Default)]
+pub struct PaceMeter {
+    frames: VecDeque<(f64, i64)>,
+    behind: bool,
+    /// The last time the machine fell behind (wall s).
+    last_behind_s: f64,
+    margin: Option<f64>,
+}
+
+impl PaceMeter {
+    /// Forgets everything (after a pause, a warp change, a rewind): old frames say nothing
+    /// about the new pace.
+    pub fn reset(&mut self) {
+        *self = Self::default();
+    }
+
+    /// Sim seconds per wall second over the window, once it spans at least half of it.
+    pub fn achieved(&self) -> Option<f64> {
+        let (&(wall0, sim0), &(wall1, sim1)) = (self.frames.front()?, self.frames.back()?);
+        let span_s = wall1 - wall0;
+        (span_s >= 0.5 * RATE_WINDOW_S).then(|| (sim1 - sim0) as f64 * 1e-9 / span_s)
+    }
+
+    /// After a running frame at `warp` (None: max): where the simulation stands, whether the
+    /// pacer dropped a backlog, and the computing speed this frame measured (sim s per
+    /// wall s of stepping), if it stepped.
+    pub fn frame(&mut self, now_s: f64, sim_ns: i64, warp: Option<f64>, dropped: bool, speed: Option<f64>) {
+        self.frames.push_back((now_s, sim_ns));
+        while self.frames.front().is_some_and(|&(t, _)| now_s - t > RATE_WINDOW_S) {
+            self.frames.pop_front();
+        }
+        if let (Some(speed), Some(warp)) = (speed, warp) {
+            let margin = speed / warp;
+            self.margin = Some(self.margin.map_or(margin, |m| 0.8 * m + 0.2 * margin));
+        }
+        let Some(warp) = warp else {
+            self.behind = false;
+            return;
+        };
+        let slow = self.achieved().is_some_and(|rate| rate < BEHIND_FRACTION * warp);
+        if dropped || slow {
+            self.behind = true;
+            self.last_behind_s = now_s;
+        } else if self.behind && now_s - self.last_behind_s >= BEHIND_HOLD_S {
+            self.behind = false;
+        }
+    }
+
+    /// The reading for the header at `warp` (None: max).
+    pub fn reading(&self, warp: Option<f64>, paused: bool) -> PaceReading {
+        match (paused, warp, self.achieved(), self.margin) {
+            (true, _, _, _) => PaceReading::Quiet,
+            (false, None, Some(rate), _) => PaceReading::Achieved(rate),
+            (false, Some(_), rate, _) if self.behind => PaceReading::Behind(rate.unwrap_or(0.0)),
+            (false, Some(_), _, Some(margin)) => PaceReading::Margin(margin),
+            _ => PaceReading::Quiet,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -135,5 +220,48 @@ mod tests {
         assert!(!pacer.settle(0.1, 0), "0.1 s behind is within the allowance");
         assert!(pacer.settle(1.0, 0));
         assert_eq!(pacer.target_ns(1.0), Some(0), "re-anchored where the simulation is");
+    }
+
+    #[test]
+    fn behind_latches_and_clears_only_after_keeping_up_for_a_while() {
+        let mut meter = PaceMeter::default();
+        let frame_s = 1.0 / 30.0;
+        // Warp 1000 asked, 7 sim s per wall s achieved; one frame in eight drops a backlog.
+        let mut sim_ns = 0i64;
+        for i in 0..90 {
+            sim_ns += (7.0 * frame_s * 1e9) as i64;
+            meter.frame(i as f64 * frame_s, sim_ns, Some(1000.0), i % 8 == 0, Some(7.0));
+            if i > 20 {
+                assert!(matches!(meter.reading(Some(1000.0), false), PaceReading::Behind(_)), "frame {i}");
+            }
+        }
+        let PaceReading::Behind(rate) = meter.reading(Some(1000.0), false) else { panic!("behind") };
+        assert!((rate - 7.0).abs() < 0.5, "the real rate: {rate}");
+        // Keeping up at x1 again: still BEHIND for the hold, then the margin.
+        let start_s = 3.0;
+        let mut kept = Vec::new();
+        for i in 0..120 {
+            let now_s = start_s + i as f64 * frame_s;
+            sim_ns += (frame_s * 1e9) as i64;
+            meter.frame(now_s, sim_ns, Some(1.0), false, Some(40.0));
+            kept.push(matches!(meter.reading(Some(1.0), false), PaceReading::Behind(_)));
+        }
+        let cleared_at = kept.iter().position(|behind| !behind).expect("it clears");
+        assert!(cleared_at as f64 * frame_s >= 1.9, "held {cleared_at} frames");
+        assert!(kept[cleared_at..].iter().all(|behind| !behind), "and stays clear");
+        assert!(matches!(meter.reading(Some(1.0), false), PaceReading::Margin(_)));
+    }
+
+    #[test]
+    fn paused_says_nothing_and_max_says_the_achieved_rate() {
+        let mut meter = PaceMeter::default();
+        for i in 0..40 {
+            meter.frame(i as f64 / 30.0, i * 100_000_000, None, false, Some(3.0));
+        }
+        let PaceReading::Achieved(rate) = meter.reading(None, false) else { panic!("achieved") };
+        assert!((rate - 3.0).abs() < 0.01, "{rate}");
+        assert_eq!(meter.reading(None, true), PaceReading::Quiet);
+        meter.reset();
+        assert_eq!(meter.reading(Some(1.0), false), PaceReading::Quiet);
     }
 }

@@ -29,7 +29,7 @@ fn render(
     theme: Theme,
 ) -> Terminal<TestBackend> {
     let mut terminal = Terminal::new(TestBackend::new(width, height)).unwrap();
-    let pace = Pace { warp: "x10".into(), behind: false, margin: Some(42.0) };
+    let pace = Pace { warp: "x10".into(), reading: super::pacer::PaceReading::Margin(42.0) };
     let screen = Screen { app, sim, flight, recording: "recordings/bakry2022-TEST.rrd", pace, theme };
     terminal.draw(|frame| view::draw(frame, &screen)).unwrap();
     terminal

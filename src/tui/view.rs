@@ -9,9 +9,11 @@ use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Block, Chart, Clear, Dataset, GraphType, LegendPosition, Paragraph, Wrap};
 
-use super::app::{App, Prompt, Window};
-use super::history::{History, Point};
+use super::app::{App, Window};
+use super::history::{History, Point, TickKind};
 use super::input::KEYS;
+use super::pacer::PaceReading;
+use super::prompt::{Prompt, PromptKind};
 use crate::control::{JetFault, JetId, ThrusterMode};
 use crate::integrate::{Method, seconds};
 use crate::sim::{EndReason, Level, Sim, Status};
@@ -51,11 +53,12 @@ impl Theme {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Pace {
     pub warp: String,
-    /// The machine could not keep up with the asked warp this frame.
-    pub behind: bool,
-    /// Sim seconds per wall second the machine achieves, over the asked warp.
-    pub margin: Option<f64>,
+    pub reading: PaceReading,
 }
+
+/// The smallest terminal the console draws in.
+pub const MIN_WIDTH: u16 = 80;
+pub const MIN_HEIGHT: u16 = 24;
 
 /// Everything a frame shows.
 pub struct Screen<'a> {
@@ -69,6 +72,11 @@ pub struct Screen<'a> {
 }
 
 pub fn draw(frame: &mut Frame, screen: &Screen) {
+    let area = frame.area();
+    if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
+        draw_too_small(frame, area);
+        return;
+    }
     let [header, body, footer] =
         Layout::vertical([Constraint::Length(2), Constraint::Min(10), Constraint::Length(1)])
             .areas(frame.area());
@@ -91,6 +99,68 @@ pub fn draw(frame: &mut Frame, screen: &Screen) {
     }
 }
 
+fn draw_too_small(frame: &mut Frame, area: Rect) {
+    let text = format!("terminal too small: {}x{}, need {MIN_WIDTH}x{MIN_HEIGHT}", area.width, area.height);
+    let y = area.y + area.height / 2;
+    let line = Rect { x: area.x, y, width: area.width, height: 1.min(area.height) };
+    frame.render_widget(Paragraph::new(text).alignment(Alignment::Center).wrap(Wrap { trim: true }), line);
+}
+
+/// Pieces of a line with priorities: the lowest go first when the line is too narrow.
+struct Fitted<'a> {
+    pieces: Vec<(u8, Span<'a>)>,
+}
+
+impl<'a> Fitted<'a> {
+    fn new() -> Self {
+        Self { pieces: Vec::new() }
+    }
+
+    fn push(&mut self, priority: u8, span: Span<'a>) {
+        self.pieces.push((priority, span));
+    }
+
+    fn width(&self) -> usize {
+        self.pieces.iter().map(|(_, s)| s.width()).sum()
+    }
+
+    /// Drops the lowest-priority pieces (the latest of equals first) until the line fits.
+    fn fit(mut self, width: usize) -> Line<'a> {
+        while self.width() > width {
+            let Some(lowest) = self.pieces.iter().map(|(p, _)| *p).min() else { break };
+            let Some(at) = self.pieces.iter().rposition(|(p, _)| *p == lowest) else { break };
+            self.pieces.remove(at);
+        }
+        Line::from(self.pieces.into_iter().map(|(_, s)| s).collect::<Vec<_>>())
+    }
+}
+
+/// `text` cut to `max` characters by an ellipsis in the middle (paths keep both ends).
+pub fn shorten_middle(text: &str, max: usize) -> String {
+    let chars: Vec<char> = text.chars().collect();
+    if chars.len() <= max {
+        return text.to_string();
+    }
+    if max < 5 {
+        return chars[chars.len() - max..].iter().collect();
+    }
+    let head = (max - 3) / 2;
+    let tail = max - 3 - head;
+    format!(
+        "{}...{}",
+        chars[..head].iter().collect::<String>(),
+        chars[chars.len() - tail..].iter().collect::<String>()
+    )
+}
+
+/// Time and altitude to the parachute at the present descent rate, if descending.
+pub fn to_go(sim: &Sim) -> Option<(f64, f64)> {
+    let x = sim.state();
+    let height_m = x.altitude_m - sim.scenario().end_altitude_m();
+    let sink_m_s = -x.velocity_m_s * x.flight_path_rad.sin();
+    (sim.is_running() && height_m > 0.0 && sink_m_s > 0.0).then(|| (height_m / sink_m_s, height_m))
+}
+
 /// RUNNING / PAUSED / DEPLOYED / FAILED / ENDED / STOPPED.
 pub fn state_label(sim: &Sim, app: &App) -> &'static str {
     match sim.status() {
@@ -98,6 +168,7 @@ pub fn state_label(sim: &Sim, app: &App) -> &'static str {
         Status::Running => "RUNNING",
         Status::Ended(EndReason::Parachute) => "DEPLOYED",
         Status::Ended(EndReason::Interrupted) => "STOPPED",
+        Status::Ended(EndReason::Quit) => "QUIT",
         Status::Ended(_) => "ENDED",
         Status::Failed(_) => "FAILED",
     }
@@ -132,6 +203,7 @@ fn round_sig(x: f64) -> f64 {
 
 fn draw_header(frame: &mut Frame, area: Rect, s: &Screen) {
     let sim = s.sim;
+    let width = area.width as usize;
     let state = state_label(sim, s.app);
     let state_style = match state {
         "RUNNING" => s.theme.fg(Color::Green),
@@ -141,26 +213,21 @@ fn draw_header(frame: &mut Frame, area: Rect, s: &Screen) {
         _ => s.theme.fg(Color::Magenta),
     }
     .add_modifier(Modifier::BOLD | Modifier::REVERSED);
-    let pace = match (s.pace.behind, s.pace.margin) {
-        (true, Some(m)) => {
-            Span::styled(format!(" BEHIND ({m:.2}x)"), s.theme.fg(Color::Red).add_modifier(Modifier::BOLD))
-        }
-        (true, None) => Span::styled(" BEHIND", s.theme.fg(Color::Red).add_modifier(Modifier::BOLD)),
-        (false, Some(m)) => Span::raw(format!(" margin {}", format_margin(m))),
-        (false, None) => Span::raw(""),
-    };
-    let line1 = Line::from(vec![
-        Span::styled(" descent ", Style::default().add_modifier(Modifier::BOLD)),
-        Span::raw(format!("{} ", sim.scenario().name)),
-        Span::styled(format!(" {state} "), state_style),
-        Span::raw(format!(
-            "  t {:.3} s  H {:.0} m  warp {}",
-            sim.time_s(),
-            sim.state().altitude_m,
-            s.pace.warp
-        )),
-        pace,
-    ]);
+    let bold = Style::default().add_modifier(Modifier::BOLD);
+    let mut line1 = Fitted::new();
+    line1.push(4, Span::styled(" descent ", bold));
+    line1.push(3, Span::raw(format!("{} ", shorten_middle(&sim.scenario().name, 28))));
+    line1.push(10, Span::styled(format!(" {state} "), state_style));
+    if s.app.replaying {
+        line1.push(9, Span::styled(" REPLAY ", s.theme.highlight(Color::Magenta)));
+    }
+    line1.push(10, Span::raw(format!("  t {:.3} s", sim.time_s())));
+    line1.push(6, Span::raw(format!("  H {:.0} m", sim.state().altitude_m)));
+    if let Some((time_s, height_m)) = to_go(sim) {
+        line1.push(5, Span::raw(format!("  to go \u{2248}{time_s:.0} s / {:.1} km", height_m * 1e-3)));
+    }
+    line1.push(8, Span::raw(format!("  warp {}", s.pace.warp)));
+    line1.push(7, pace_span(s));
     let control = match (sim.control_mode(), s.app.selected_parameter(sim)) {
         (crate::control::ControlMode::Manual, _) => format!("manual, {} ms pulses", s.app.pulse_ms),
         (mode, Some(parameter)) => format!(
@@ -171,18 +238,32 @@ fn draw_header(frame: &mut Frame, area: Rect, s: &Screen) {
         ),
         (mode, None) => mode.name().to_string(),
     };
-    let replay = if s.app.replaying { "  REPLAY (t: take over)" } else { "" };
-    // Which attitude model is flying, always: a rehearsal on the truth model must not be
+    let mut line2 = Fitted::new();
+    line2.push(6, Span::raw(format!(" {}", integrator_label(sim))));
+    // Which attitude model is flying: a rehearsal on the truth model must not be
     // mistaken for one on the paper's.
-    let attitude = format!(" | attitude {}", sim.scenario().attitude.model.name());
-    let line2 = Line::from(format!(
-        " {}{attitude} | control {} | {} jets | rec {}{replay}",
-        integrator_label(sim),
-        control,
-        sim.scenario().thrusters.mode.name(),
-        s.recording
-    ));
-    frame.render_widget(Paragraph::new(vec![line1, line2]), area);
+    line2.push(7, Span::raw(format!(" | attitude {}", sim.scenario().attitude.model.name())));
+    line2.push(9, Span::raw(format!(" | control {control}")));
+    line2.push(3, Span::raw(format!(" | {} jets", sim.scenario().thrusters.mode.name())));
+    let rec_room = width.saturating_sub(line2.width() + 7).max(12);
+    line2.push(2, Span::raw(format!(" | rec {}", shorten_middle(s.recording, rec_room))));
+    frame.render_widget(Paragraph::new(vec![line1.fit(width), line2.fit(width)]), area);
+}
+
+fn pace_span<'a>(s: &Screen) -> Span<'a> {
+    let red = s.theme.fg(Color::Red).add_modifier(Modifier::BOLD);
+    match s.pace.reading {
+        PaceReading::Quiet => Span::raw(""),
+        PaceReading::Margin(m) => Span::raw(format!("  margin {}", format_margin(m))),
+        PaceReading::Behind(rate) => {
+            Span::styled(format!("  BEHIND x{} of {}", format_rate(rate), s.pace.warp), red)
+        }
+        PaceReading::Achieved(rate) => Span::raw(format!("  achieved x{}", format_rate(rate))),
+    }
+}
+
+fn format_rate(rate: f64) -> String {
+    if rate >= 10.0 { format!("{rate:.0}") } else { format!("{rate:.1}") }
 }
 
 fn format_margin(margin: f64) -> String {
@@ -217,40 +298,84 @@ fn draw_charts(frame: &mut Frame, area: Rect, s: &Screen) {
         // NaN marks a value that does not exist (the averaged prediction of a gainless law).
         visible.iter().filter(|p| !f(p).is_nan()).map(|p| (p.time_s, f(p) * scale)).collect()
     };
+    let criteria = &s.sim.scenario().criteria;
+    let level = |y: f64| vec![(t0, y), (t1, y)];
     let span = window_label(s.app.window);
     let title = format!("altitude km, {span} ({t0:.0}-{t1:.0} s)");
-    draw_chart(frame, altitude, s, &title, (t0, t1), &[("H", series(|p| p.altitude_m, 1e-3), Color::Cyan)]);
-    draw_chart(
-        frame,
-        alpha,
-        s,
-        "alpha rad: simulated / averaged",
-        (t0, t1),
-        &[
-            ("sim", series(|p| p.alpha_rad, 1.0), Color::Yellow),
-            ("avg", series(|p| p.alpha_avg_rad, 1.0), Color::DarkGray),
-        ],
-    );
-    draw_chart(
-        frame,
-        omega,
-        s,
-        "omega_x rad/s: simulated / averaged",
-        (t0, t1),
-        &[
-            ("sim", series(|p| p.omega_x_rad_s, 1.0), Color::Magenta),
-            ("avg", series(|p| p.omega_x_avg_rad_s, 1.0), Color::DarkGray),
-        ],
-    );
+    let x = (t0, t1);
+    let ticks = ticks_in(s.flight, x);
+    let altitude_series = [Series::line("H", series(|p| p.altitude_m, 1e-3), Color::Cyan)];
+    draw_chart(frame, altitude, s, &title, x, &altitude_series, &ticks);
+    let alpha_series = [
+        Series::line("sim", series(|p| p.alpha_rad, 1.0), Color::Yellow),
+        Series::averaged(series(|p| p.alpha_avg_rad, 1.0)),
+        Series::limit(level(criteria.alpha_max_rad)),
+    ];
+    draw_chart(frame, alpha, s, "alpha rad: sim, avg (dotted), deploy limit", x, &alpha_series, &ticks);
+    let omega_series = [
+        Series::line("sim", series(|p| p.omega_x_rad_s, 1.0), Color::Magenta),
+        Series::averaged(series(|p| p.omega_x_avg_rad_s, 1.0)),
+        Series::limit(level(criteria.omega_x_max_rad_s)),
+        Series { name: "", ..Series::limit(level(-criteria.omega_x_max_rad_s)) },
+    ];
+    draw_chart(frame, omega, s, "omega_x rad/s: sim, avg, limit", x, &omega_series, &ticks);
 }
 
-/// A chart series: legend name, points, colour.
-type Series<'a> = (&'a str, Vec<(f64, f64)>, Color);
+/// The marks (white) and rewinds (magenta) inside the window.
+fn ticks_in(flight: &History, (t0, t1): (f64, f64)) -> Vec<(f64, Color)> {
+    let color = |kind: &TickKind| match kind {
+        TickKind::Mark(_) => Color::White,
+        TickKind::Rewind => Color::Magenta,
+    };
+    flight
+        .ticks
+        .iter()
+        .filter(|t| (t0..=t1).contains(&t.time_s))
+        .map(|t| (t.time_s, color(&t.kind)))
+        .collect()
+}
 
-fn draw_chart(frame: &mut Frame, area: Rect, s: &Screen, title: &str, x: (f64, f64), series: &[Series]) {
+/// A chart series: legend name, points, colour, and how it is drawn (the averaged
+/// prediction is dotted, so it stays distinct from the simulated line without colour).
+struct Series<'a> {
+    name: &'a str,
+    points: Vec<(f64, f64)>,
+    color: Color,
+    graph: GraphType,
+    /// A reference line (a limit): the legend may cover it.
+    reference: bool,
+}
+
+/// Every how many history points the dotted averaged prediction shows one.
+const DOT_EVERY: usize = 8;
+
+impl<'a> Series<'a> {
+    fn line(name: &'a str, points: Vec<(f64, f64)>, color: Color) -> Self {
+        Self { name, points, color, graph: GraphType::Line, reference: false }
+    }
+
+    fn averaged(points: Vec<(f64, f64)>) -> Self {
+        let dots = points.into_iter().step_by(DOT_EVERY).collect();
+        Self {
+            name: "avg",
+            points: dots,
+            color: Color::LightBlue,
+            graph: GraphType::Scatter,
+            reference: false,
+        }
+    }
+
+    fn limit(points: Vec<(f64, f64)>) -> Self {
+        Self { name: "limit", points, color: Color::Red, graph: GraphType::Line, reference: true }
+    }
+}
+
+/// The y range of every series, limits included: how far the state is from its deploy
+/// limit is what the operator reads off these charts.
+fn y_range(series: &[Series]) -> (f64, f64) {
     let (mut low, mut high) = series
         .iter()
-        .flat_map(|(_, points, _)| points.iter().map(|(_, y)| *y))
+        .flat_map(|s| s.points.iter().map(|(_, y)| *y))
         .filter(|y| y.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| (lo.min(y), hi.max(y)));
     if !low.is_finite() {
@@ -259,17 +384,66 @@ fn draw_chart(frame: &mut Frame, area: Rect, s: &Screen, title: &str, x: (f64, f
     if high - low < 1e-12 {
         (low, high) = (low - 0.5 * low.abs().max(1e-3), high + 0.5 * high.abs().max(1e-3));
     }
-    let datasets = series
+    (low, high)
+}
+
+/// The legend's corner: the one with the fewest points of the data series near it, so it
+/// does not cover the newest data (top right, where a decaying α starts, is preferred).
+fn legend_corner(series: &[Series], (t0, t1): (f64, f64), (low, high): (f64, f64)) -> LegendPosition {
+    let corners = [
+        (LegendPosition::TopRight, true, true),
+        (LegendPosition::BottomRight, true, false),
+        (LegendPosition::TopLeft, false, true),
+        (LegendPosition::BottomLeft, false, false),
+    ];
+    let near = |(right, top): (bool, bool)| {
+        series
+            .iter()
+            .filter(|s| !s.reference)
+            .flat_map(|s| s.points.iter())
+            .filter(|(t, y)| {
+                let fx = (t - t0) / (t1 - t0).max(1e-9);
+                let fy = (y - low) / (high - low).max(1e-12);
+                (if right { fx > 0.7 } else { fx < 0.3 }) && (if top { fy > 0.6 } else { fy < 0.4 })
+            })
+            .count()
+    };
+    corners
+        .into_iter()
+        .min_by_key(|&(_, right, top)| near((right, top)))
+        .map_or(LegendPosition::TopRight, |c| c.0)
+}
+
+fn draw_chart(
+    frame: &mut Frame,
+    area: Rect,
+    s: &Screen,
+    title: &str,
+    x: (f64, f64),
+    series: &[Series],
+    ticks: &[(f64, Color)],
+) {
+    let (low, high) = y_range(series);
+    let tick_lines: Vec<(Vec<(f64, f64)>, Color)> =
+        ticks.iter().map(|&(t, color)| (vec![(t, low), (t, high)], color)).collect();
+    let mut datasets: Vec<Dataset> = series
         .iter()
-        .map(|(name, points, color)| {
-            Dataset::default()
-                .name(*name)
+        .map(|series| {
+            let dataset = Dataset::default()
                 .marker(Marker::Braille)
-                .graph_type(GraphType::Line)
-                .style(s.theme.fg(*color))
-                .data(points)
+                .graph_type(series.graph)
+                .style(s.theme.fg(series.color))
+                .data(&series.points);
+            if series.name.is_empty() { dataset } else { dataset.name(series.name) }
         })
         .collect();
+    datasets.extend(tick_lines.iter().map(|(points, color)| {
+        Dataset::default()
+            .marker(Marker::Braille)
+            .graph_type(GraphType::Line)
+            .style(s.theme.fg(*color))
+            .data(points)
+    }));
     let number = |v: f64| -> String {
         if v.abs() >= 100.0 {
             format!("{v:.0}")
@@ -287,11 +461,12 @@ fn draw_chart(frame: &mut Frame, area: Rect, s: &Screen, title: &str, x: (f64, f
     } else {
         x_axis
     };
+    let named = series.iter().filter(|s| !s.name.is_empty()).count();
     let chart = Chart::new(datasets)
         .block(Block::bordered().title(title.to_string()))
         .x_axis(x_axis)
         .y_axis(Axis::default().bounds([low, high]).labels([number(low), number(high)]))
-        .legend_position(if series.len() > 1 { Some(LegendPosition::TopRight) } else { None })
+        .legend_position((named > 1).then(|| legend_corner(series, x, (low, high))))
         .hidden_legend_constraints((Constraint::Ratio(1, 3), Constraint::Ratio(1, 2)));
     frame.render_widget(chart, area);
 }
@@ -426,56 +601,156 @@ fn strip(flight: &History, jet: JetId, (t0, t1): (f64, f64), width: usize, now_s
 fn draw_log(frame: &mut Frame, area: Rect, s: &Screen) {
     let rows = area.height.saturating_sub(2) as usize;
     let width = area.width.saturating_sub(2).max(10) as usize;
-    // Newest at the bottom; long lines wrap (continuations indented under the text).
-    let mut lines: Vec<Line> = Vec::new();
+    // Newest at the bottom; an entry is shown whole (its first line included) or not at
+    // all, except the newest, which keeps its last rows if it alone is too long.
+    let mut blocks: Vec<Vec<Line>> = Vec::new();
+    let mut used = 0;
     for entry in s.flight.log.iter().rev() {
         let text = format!("{:>7.2} {}", entry.time_s, entry.text);
-        let wrapped = wrap(&text, width, 8);
-        for piece in wrapped.into_iter().rev() {
-            lines.push(Line::from(Span::styled(piece, s.theme.level(entry.level))));
+        let pieces = wrap(&text, width, 8);
+        if used + pieces.len() > rows && !blocks.is_empty() {
+            break;
         }
-        if lines.len() >= rows {
+        used += pieces.len();
+        let style = s.theme.level(entry.level);
+        blocks.push(pieces.into_iter().map(|piece| Line::from(Span::styled(piece, style))).collect());
+        if used >= rows {
             break;
         }
     }
-    lines.truncate(rows);
-    lines.reverse();
+    let mut lines: Vec<Line> = blocks.into_iter().rev().flatten().collect();
+    let excess = lines.len().saturating_sub(rows);
+    lines.drain(..excess);
     frame.render_widget(Paragraph::new(lines).block(Block::bordered().title("event log")), area);
 }
 
-/// Splits `text` into pieces of at most `width` characters, continuations indented.
-fn wrap(text: &str, width: usize, indent: usize) -> Vec<String> {
-    let chars: Vec<char> = text.chars().collect();
-    let mut pieces = vec![chars.iter().take(width).collect::<String>()];
-    let rest = width.saturating_sub(indent).max(1);
-    let mut start = width;
-    while start < chars.len() {
-        let end = (start + rest).min(chars.len());
-        pieces.push(format!("{}{}", " ".repeat(indent), chars[start..end].iter().collect::<String>()));
-        start = end;
+/// Splits `text` at spaces into lines of at most `width` characters, continuations
+/// indented by `indent`; a word longer than a line is cut.
+pub fn wrap(text: &str, width: usize, indent: usize) -> Vec<String> {
+    let width = width.max(indent + 4);
+    let mut lines = Vec::new();
+    // Leading spaces (the log's right-aligned times) are kept.
+    let body = text.trim_start_matches(' ');
+    let mut line = " ".repeat((text.len() - body.len()).min(width / 2));
+    let mut line_chars = line.len();
+    for word in body.split(' ') {
+        let mut word: Vec<char> = word.chars().collect();
+        loop {
+            let room = width - line_chars;
+            let gap = usize::from(line_chars > indent_of(&lines, indent) && !line.ends_with(' '));
+            if word.len() + gap <= room {
+                if gap == 1 {
+                    line.push(' ');
+                }
+                line.extend(word.iter());
+                line_chars += word.len() + gap;
+                break;
+            }
+            if line_chars > indent_of(&lines, indent) {
+                lines.push(std::mem::take(&mut line));
+            } else {
+                // A word longer than a whole line: cut it.
+                let take = room.min(word.len());
+                line.extend(word.drain(..take));
+                lines.push(std::mem::take(&mut line));
+            }
+            line = " ".repeat(indent);
+            line_chars = indent;
+            if word.is_empty() {
+                break;
+            }
+        }
     }
-    pieces
+    if line_chars > indent_of(&lines, indent) || lines.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
+/// How many leading characters of the line being built are indentation.
+fn indent_of(lines: &[String], indent: usize) -> usize {
+    if lines.is_empty() { 0 } else { indent }
 }
 
 fn draw_footer(frame: &mut Frame, area: Rect, s: &Screen) {
-    let line = match (&s.app.prompt, &s.app.status) {
-        (Some(Prompt::Mark(text)), _) => {
-            Line::from(format!(" mark note: {text}_   (Enter: drop the mark, Esc: cancel)"))
+    let width = area.width as usize;
+    let dim = Style::default().add_modifier(Modifier::DIM);
+    let always = Span::styled("  ? help  q quit ", Style::default().add_modifier(Modifier::BOLD));
+    let line = if let Some(prompt) = &s.app.prompt {
+        prompt_line(prompt, width)
+    } else if s.app.confirm_quit {
+        let ask = s.theme.highlight(Color::Red);
+        Line::from(vec![Span::styled(" quit? q/y ", ask), Span::raw("  any other key goes on flying")])
+    } else {
+        let mut fitted = Fitted::new();
+        if let Some(count) = s.app.count {
+            fitted.push(
+                9,
+                Span::styled(
+                    format!(" {count}: b goes back {} s ", count * 10),
+                    s.theme.highlight(Color::Cyan),
+                ),
+            );
         }
-        (Some(Prompt::Set(text)), _) => {
-            Line::from(format!(" set key=value: {text}_   (Enter: apply, Esc: cancel)"))
+        match &s.app.status {
+            Some(status) => {
+                let room = width.saturating_sub(always.width() + 2);
+                fitted.push(
+                    8,
+                    Span::styled(format!(" {}", shorten_middle(status, room)), s.theme.fg(Color::Yellow)),
+                );
+            }
+            None => {
+                let hints = [
+                    (7, "Space pause"),
+                    (5, ". step"),
+                    (6, "+/- warp"),
+                    (5, "b back"),
+                    (4, "f method"),
+                    (3, "[ ] step"),
+                    (5, "c control"),
+                    (4, "1-4 fire"),
+                    (4, "j x k r jets"),
+                    (3, ": set"),
+                    (2, "m mark"),
+                    (2, "z zoom"),
+                ];
+                for (priority, hint) in hints {
+                    fitted.push(priority, Span::styled(format!(" {hint} "), dim));
+                }
+            }
         }
-        (None, Some(status)) => Line::from(Span::styled(format!(" {status}"), s.theme.fg(Color::Yellow))),
-        (None, None) => {
-            let keys = if area.width >= 100 {
-                " Space pause  . step  +/- warp  f fixed/variable  [ ] step  c control  1-4 fire  j x k r jets  z zoom  ? help  q quit"
-            } else {
-                " Spc pause . step +/- warp f method c ctrl 1-4 fire j/x/k/r jets ? help q quit"
-            };
-            Line::from(Span::styled(keys, Style::default().add_modifier(Modifier::DIM)))
-        }
+        let always_width = always.width();
+        let mut line = fitted.fit(width.saturating_sub(always_width));
+        let used = line.width();
+        line.spans.push(Span::raw(" ".repeat(width.saturating_sub(used + always_width))));
+        line.spans.push(always);
+        line
     };
     frame.render_widget(Paragraph::new(line), area);
+}
+
+/// The prompt's line with its cursor (reversed video on the character under it).
+fn prompt_line<'a>(prompt: &'a Prompt, width: usize) -> Line<'a> {
+    let (label, help) = match prompt.kind {
+        PromptKind::Mark => (" mark note: ", "   Enter: drop the mark  Esc: cancel"),
+        PromptKind::Set => (" set key=value or rewind S: ", "   Tab: complete  Up/Down: history  Enter  Esc"),
+    };
+    let (before, after) = prompt.split_at_cursor();
+    let mut rest = after.chars();
+    let under = rest.next().map_or(" ".to_string(), |c| c.to_string());
+    let cursor = Style::default().add_modifier(Modifier::REVERSED);
+    let mut spans = vec![
+        Span::styled(label, Style::default().add_modifier(Modifier::BOLD)),
+        Span::raw(before),
+        Span::styled(under, cursor),
+        Span::raw(rest.as_str()),
+    ];
+    let used: usize = spans.iter().map(Span::width).sum();
+    if used + help.len() <= width {
+        spans.push(Span::styled(help, Style::default().add_modifier(Modifier::DIM)));
+    }
+    Line::from(spans)
 }
 
 fn centered(area: Rect, width: u16, height: u16) -> Rect {
@@ -485,24 +760,34 @@ fn centered(area: Rect, width: u16, height: u16) -> Rect {
 }
 
 fn draw_help(frame: &mut Frame, s: &Screen) {
-    let area = centered(frame.area(), 78, KEYS.len() as u16 + 4);
-    let mut lines: Vec<Line> = KEYS
+    let area = centered(frame.area(), 78, KEYS.len() as u16 + 2);
+    let lines: Vec<Line> = KEYS
         .iter()
         .map(|(keys, what)| {
             Line::from(vec![
-                Span::styled(format!(" {keys:<9}"), Style::default().add_modifier(Modifier::BOLD)),
+                Span::styled(format!(" {keys:<11}"), Style::default().add_modifier(Modifier::BOLD)),
                 Span::raw(*what),
             ])
         })
         .collect();
-    lines.push(Line::from(Span::styled(" any key closes this help", s.theme.fg(Color::DarkGray))));
     frame.render_widget(Clear, area);
-    frame.render_widget(Paragraph::new(lines).block(Block::bordered().title("keys")), area);
+    let title =
+        Line::from(vec![Span::raw("keys"), Span::styled(" (any key closes)", s.theme.fg(Color::DarkGray))]);
+    frame.render_widget(Paragraph::new(lines).block(Block::bordered().title(title)), area);
+}
+
+/// Why a quantity never settled, for the outcome panel.
+fn never_settled(name: &str, settled: Option<f64>, end: f64, threshold: f64, unit: &str) -> Option<String> {
+    settled.is_none().then(|| {
+        format!(
+            " {name} never settled: it ended at {:.4} {unit}, above its settle threshold {threshold}",
+            end.abs()
+        )
+    })
 }
 
 fn draw_outcome(frame: &mut Frame, s: &Screen) {
     let summary = s.sim.summary();
-    let area = centered(frame.area(), 70, 12);
     let time = |t: Option<f64>| t.map_or_else(|| "never".to_string(), |t| format!("{t:.2} s"));
     let verdict = if summary.criteria_met { "criteria MET" } else { "criteria NOT MET" };
     let verdict_style = if summary.criteria_met { s.theme.fg(Color::Green) } else { s.theme.fg(Color::Red) }
@@ -524,18 +809,44 @@ fn draw_outcome(frame: &mut Frame, s: &Screen) {
         time(summary.alpha_settle_s),
         time(summary.omega_x_settle_s)
     )));
+    let criteria = &s.sim.scenario().criteria;
+    let unsettled = [
+        never_settled(
+            "alpha",
+            summary.alpha_settle_s,
+            summary.alpha_end_rad,
+            criteria.settle_alpha_rad,
+            "rad",
+        ),
+        never_settled(
+            "omega_x",
+            summary.omega_x_settle_s,
+            summary.omega_x_end_rad_s,
+            criteria.settle_omega_x_rad_s,
+            "rad/s",
+        ),
+    ];
+    lines.extend(unsettled.into_iter().flatten().map(Line::from));
     let pulses: u64 = summary.pulses.values().sum();
     lines.push(Line::from(format!(
         " {pulses} pulses, propellant {:.4} kg, Mach {:.2}",
         summary.propellant_kg, summary.mach_end
     )));
+    let warn = s.theme.fg(Color::Yellow);
+    lines.extend(summary.warnings.iter().map(|w| Line::from(Span::styled(format!(" warning: {w}"), warn))));
     if let Some(error) = &summary.error {
         lines.push(Line::from(Span::styled(format!(" {error}"), s.theme.fg(Color::Red))));
     }
     lines.push(Line::from(Span::styled(
-        " q: quit   R: restart",
+        " q: quit   R: restart   b: back 10 s",
         Style::default().add_modifier(Modifier::DIM),
     )));
+    let screen = frame.area();
+    let width = 76.min(screen.width);
+    // Rows the wrapped lines take, inside the border.
+    let inner = width.saturating_sub(2).max(1) as usize;
+    let rows: usize = lines.iter().map(|l| l.width().div_ceil(inner).max(1)).sum();
+    let area = centered(screen, width, (rows as u16 + 2).min(screen.height.saturating_sub(4)));
     frame.render_widget(Clear, area);
     frame.render_widget(
         Paragraph::new(lines)
@@ -549,6 +860,25 @@ fn draw_outcome(frame: &mut Frame, s: &Screen) {
 #[cfg(test)]
 mod strip_tests {
     use super::*;
+
+    #[test]
+    fn the_log_wraps_at_spaces_and_keeps_every_line() {
+        let lines = wrap("  12.50 operator: set control.a_alpha = 8 and more words", 24, 8);
+        assert_eq!(
+            lines,
+            vec!["  12.50 operator: set", "        control.a_alpha", "        = 8 and more", "        words"]
+        );
+        assert!(lines.iter().all(|l| l.chars().count() <= 24));
+        let cut = wrap("x".repeat(30).as_str(), 20, 4);
+        assert_eq!(cut.iter().map(|l| l.trim().len()).sum::<usize>(), 30, "{cut:?}");
+    }
+
+    #[test]
+    fn long_text_is_shortened_in_the_middle() {
+        assert_eq!(shorten_middle("recordings/bakry2022-20261213T101010Z.rrd", 20), "recordin...1010Z.rrd");
+        assert_eq!(shorten_middle("short", 20), "short");
+        assert_eq!(shorten_middle("recordings/x.rrd", 16).chars().count(), 16);
+    }
 
     #[test]
     fn a_jet_still_on_is_drawn_up_to_now_not_to_the_window_edge() {
