@@ -1,5 +1,7 @@
 //! Frame render time of the console at 160×48 (ratatui drawing into a buffer, the part
-//! that runs every frame on the UI thread; the terminal's own output is not included).
+//! that runs every frame on the UI thread; the terminal's own output is not included), and
+//! the time a rewind near the end of a whole flight takes (the flight re-flown from its
+//! start to 10 s before deploy, with the console's history as its view).
 //!
 //! cargo bench --bench console
 
@@ -48,5 +50,18 @@ fn frame_benchmarks(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, frame_benchmarks);
+fn rewind_benchmark(c: &mut Criterion) {
+    use descent::session::{Flight, Interrupt};
+    let mut flight = Flight::new(load("bakry2022", &[]).unwrap(), History::default(), Vec::new());
+    flight.run_to_end(&Interrupt::never()).unwrap();
+    let back_to_ns = flight.sim().t_ns() - descent::integrate::ticks(10.0);
+    let mut group = c.benchmark_group("console_rewind");
+    group.sample_size(20);
+    group.bench_function("whole_flight_back_10s", |b| {
+        b.iter(|| flight.rewind(black_box(back_to_ns), History::default()).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, frame_benchmarks, rewind_benchmark);
 criterion_main!(benches);

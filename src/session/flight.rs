@@ -376,4 +376,42 @@ mod tests {
         assert!(error.to_string().contains("without a step boundary"), "{error}");
         assert!(!flight.is_replaying());
     }
+
+    #[test]
+    fn a_rewind_re_flies_exactly_drops_later_commands_and_its_journal_replays_the_final_flight() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("flight.journal.toml");
+        let never = Interrupt::never();
+        let mut flight = Flight::new(scenario(), MemoryRecorder::default(), Vec::new())
+            .journaled(path.clone(), String::new());
+        flight.advance_to(ticks(5.0), &never).unwrap();
+        flight.apply(Command::SetControl(ControlMode::Manual)).unwrap();
+        flight.advance_to(ticks(12.0), &never).unwrap();
+        flight.apply(Command::SetControl(ControlMode::BELLMAN)).unwrap();
+        flight.advance_to(ticks(30.0), &never).unwrap();
+
+        // The same flight with only the first command, flown straight to 9 s.
+        let mut straight = Flight::new(scenario(), MemoryRecorder::default(), Vec::new());
+        straight.advance_to(ticks(5.0), &never).unwrap();
+        straight.apply(Command::SetControl(ControlMode::Manual)).unwrap();
+        straight.advance_to(ticks(9.0), &never).unwrap();
+
+        let rewound = flight.rewind(ticks(9.0), MemoryRecorder::default()).unwrap();
+        assert_eq!((rewound.discarded, rewound.number), (1, 1));
+        assert_eq!(rewound.to_ns, straight.sim().t_ns());
+        assert_eq!(flight.sim().state(), straight.sim().state(), "re-flown exactly");
+        assert_eq!(flight.view().samples, straight.view().samples, "the view sees the flight again");
+        assert_eq!(flight.sim().journal().len(), 1);
+
+        flight.advance_to(ticks(20.0), &never).unwrap();
+        flight.apply(Command::Mark { note: "after the rewind".into() }).unwrap();
+        let flown = flight.finish();
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.contains("[[rewind]]") && text.contains("discarded = 1"), "{text}");
+        let (replay_scenario, replayer) = super::super::load_journal(&path).unwrap();
+        let mut replay = Flight::new(replay_scenario, (), Vec::new()).replaying(replayer);
+        replay.run_to_end(&never).unwrap();
+        let replayed = replay.finish();
+        assert_eq!(replayed.summary, flown.summary, "the journal replays the final flight");
+    }
 }

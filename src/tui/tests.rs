@@ -109,3 +109,67 @@ fn a_stuck_transverse_jet_reads_apart_from_its_name() {
         assert!(text.contains("transverse+ STCK"), "at {width}x{height}");
     }
 }
+
+fn screen_text(terminal: &Terminal<TestBackend>) -> Vec<String> {
+    let buffer = terminal.backend().buffer();
+    let width = buffer.area.width as usize;
+    let symbols: Vec<&str> = buffer.content().iter().map(|c| c.symbol()).collect();
+    symbols.chunks(width).map(|row| row.concat()).collect()
+}
+
+#[test]
+fn a_replay_waiting_for_t_at_120x40() {
+    let (sim, flight) = flown_to(40.0, &[]);
+    let mut app = App { replaying: true, window: Window::Last(30), ..App::default() };
+    app.update(Action::FailJet, &sim);
+    insta::assert_snapshot!(render(120, 40, &app, &sim, &flight, COLOR).backend());
+}
+
+#[test]
+fn the_quit_question_and_a_mark_at_120x40() {
+    let (mut sim, mut flight) = flown_to(20.0, &[]);
+    sim.apply(crate::sim::Command::Mark { note: "gust".into() }, &mut flight).unwrap();
+    sim.advance_to(ticks(30.0), &mut flight);
+    assert_eq!(flight.ticks.len(), 1, "the mark is kept for the charts");
+    let mut app = App::default();
+    app.update(Action::Quit, &sim);
+    insta::assert_snapshot!(render(120, 40, &app, &sim, &flight, COLOR).backend());
+}
+
+#[test]
+fn state_time_help_and_quit_stay_visible_at_every_width() {
+    let (sim, flight) = flown_to(30.0, &[]);
+    for replaying in [false, true] {
+        let app = App { replaying, ..App::default() };
+        for width in (80..=160).step_by(3) {
+            let lines = screen_text(&render(width, 24, &app, &sim, &flight, COLOR));
+            assert!(lines[0].contains("RUNNING") && lines[0].contains("t 30.000 s"), "{width}: {}", lines[0]);
+            assert_eq!(lines[0].contains("REPLAY"), replaying, "{width}: {}", lines[0]);
+            assert!(lines[23].contains("? help  q quit"), "{width}: {}", lines[23]);
+        }
+    }
+    let mut app = App::default();
+    app.say("x".repeat(300));
+    let lines = screen_text(&render(100, 30, &app, &sim, &flight, COLOR));
+    assert!(lines[29].contains("? help  q quit") && lines[29].contains("..."), "{}", lines[29]);
+}
+
+#[test]
+fn below_80x24_the_console_says_it_is_too_small() {
+    let (sim, flight) = flown_to(1.0, &[]);
+    for (width, height) in [(79, 24), (80, 23), (40, 10)] {
+        let text = screen_text(&render(width, height, &App::default(), &sim, &flight, COLOR)).concat();
+        let expected = format!("terminal too small: {width}x{height}, need 80x24");
+        assert!(text.contains(&expected), "{width}x{height}: {text}");
+    }
+}
+
+#[test]
+fn the_help_fits_24_rows_whole() {
+    let (sim, flight) = flown_to(1.0, &[]);
+    let app = App { help: true, ..App::default() };
+    let text = screen_text(&render(80, 24, &app, &sim, &flight, COLOR)).concat();
+    for (keys, what) in super::input::KEYS {
+        assert!(text.contains(what), "{keys} is cut off the help");
+    }
+}
