@@ -11,6 +11,20 @@ fn time(t: Option<f64>) -> String {
     t.map_or_else(|| "never".to_string(), |t| format!("{t:.2} s"))
 }
 
+/// Why a run did not reach the parachute, in words.
+fn no_deploy(end: super::RunEnd) -> &'static str {
+    use super::RunEnd;
+    match end {
+        RunEnd::Parachute => "it did",
+        RunEnd::Ground => "the ground was reached first",
+        RunEnd::TimeLimit => "the time limit came first",
+        RunEnd::Quit => "the operator quit",
+        RunEnd::Interrupted => "the run was interrupted",
+        RunEnd::Failed => "the run failed",
+        RunEnd::Running => "the run is still going",
+    }
+}
+
 /// The summary of docs/model.md section 10 as a block of text.
 impl fmt::Display for Summary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -90,7 +104,12 @@ impl fmt::Display for Summary {
             "  integrator     {}: {} steps, {} rejected, {} right-hand-side evaluations",
             s.integrator, s.steps, s.rejected_steps, s.rhs_evaluations
         )?;
-        let verdict = if s.criteria_met { "MET" } else { "NOT MET" };
+        let verdict = match (s.criteria_met, s.end_reason) {
+            (true, _) => "MET".to_string(),
+            (false, super::RunEnd::Parachute) => "NOT MET".to_string(),
+            // The values may all be within their limits: what failed is the deploy itself.
+            (false, end) => format!("NOT MET (no parachute deploy: {})", no_deploy(end)),
+        };
         let details: Vec<String> = s.criteria.iter().map(|c| c.describe()).collect();
         writeln!(f, "  criteria       {verdict}: {}", details.join("; "))?;
         for warning in &s.warnings {

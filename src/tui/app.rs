@@ -301,12 +301,11 @@ impl App {
                 self.count = None;
                 Some(Effect::Rewind { seconds: REWIND_STEP_S * f64::from(count.unwrap_or(1)) })
             }
-            Action::OpenMark => {
-                self.prompt = Some(Prompt::new(PromptKind::Mark));
-                None
-            }
-            Action::OpenSet => {
-                self.prompt = Some(Prompt::new(PromptKind::Set));
+            Action::OpenMark | Action::OpenSet => {
+                let kind = if action == Action::OpenMark { PromptKind::Mark } else { PromptKind::Set };
+                self.prompt = Some(Prompt::new(kind));
+                // The prompt's line shows completions in the status: start it clean.
+                self.status = None;
                 None
             }
             Action::ZoomIn | Action::ZoomOut => {
@@ -392,6 +391,7 @@ impl App {
         let prompt = self.prompt.as_mut()?;
         match action {
             Action::PromptEdit(edit) => {
+                self.status = None;
                 let history = if prompt.kind == PromptKind::Set { self.set_history.as_slice() } else { &[] };
                 prompt.edit(edit, history);
                 None

@@ -677,7 +677,7 @@ fn draw_footer(frame: &mut Frame, area: Rect, s: &Screen) {
     let dim = Style::default().add_modifier(Modifier::DIM);
     let always = Span::styled("  ? help  q quit ", Style::default().add_modifier(Modifier::BOLD));
     let line = if let Some(prompt) = &s.app.prompt {
-        prompt_line(prompt, width)
+        prompt_line(prompt, width, s.app.status.as_deref())
     } else if s.app.confirm_quit {
         let ask = s.theme.highlight(Color::Red);
         Line::from(vec![Span::styled(" quit? q/y ", ask), Span::raw("  any other key goes on flying")])
@@ -730,8 +730,9 @@ fn draw_footer(frame: &mut Frame, area: Rect, s: &Screen) {
     frame.render_widget(Paragraph::new(line), area);
 }
 
-/// The prompt's line with its cursor (reversed video on the character under it).
-fn prompt_line<'a>(prompt: &'a Prompt, width: usize) -> Line<'a> {
+/// The prompt's line with its cursor (reversed video on the character under it), and
+/// after it the completions Tab found (`note`) or what the keys do.
+fn prompt_line<'a>(prompt: &'a Prompt, width: usize, note: Option<&'a str>) -> Line<'a> {
     let (label, help) = match prompt.kind {
         PromptKind::Mark => (" mark note: ", "   Enter: drop the mark  Esc: cancel"),
         PromptKind::Set => (" set key=value or rewind S: ", "   Tab: complete  Up/Down: history  Enter  Esc"),
@@ -747,8 +748,18 @@ fn prompt_line<'a>(prompt: &'a Prompt, width: usize) -> Line<'a> {
         Span::raw(rest.as_str()),
     ];
     let used: usize = spans.iter().map(Span::width).sum();
-    if used + help.len() <= width {
-        spans.push(Span::styled(help, Style::default().add_modifier(Modifier::DIM)));
+    match note {
+        Some(note) => {
+            let room = width.saturating_sub(used + 3);
+            spans.push(Span::styled(
+                format!("   {}", shorten_middle(note, room)),
+                Style::default().add_modifier(Modifier::BOLD),
+            ));
+        }
+        None if used + help.len() <= width => {
+            spans.push(Span::styled(help, Style::default().add_modifier(Modifier::DIM)));
+        }
+        None => {}
     }
     Line::from(spans)
 }
