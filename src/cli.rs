@@ -70,12 +70,15 @@ pub struct RecordArgs {
     /// Write the Rerun recording to PATH (default: recordings/<scenario>-<UTC time>.rrd)
     #[arg(long, value_name = "PATH", conflicts_with = "no_record")]
     pub record: Option<PathBuf>,
-    /// Do not write a recording
+    /// Do not write a recording file (--connect and --spawn still stream to the viewer)
     #[arg(long)]
     pub no_record: bool,
     /// Stream live to a running Rerun viewer (default 127.0.0.1:9876) instead of the file; with --record, to both
     #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "")]
     pub connect: Option<String>,
+    /// Start the Rerun viewer (`rerun` on PATH, of the SDK's version) and stream to it live; the recording file is still written unless --no-record
+    #[arg(long, conflicts_with = "connect")]
+    pub spawn: bool,
 }
 
 /// Output of a headless run.
@@ -230,7 +233,12 @@ pub struct CompareArgs {
 
 impl From<&RecordArgs> for RecordOptions {
     fn from(args: &RecordArgs) -> Self {
-        Self { record: args.record.clone(), no_record: args.no_record, connect: args.connect.clone() }
+        Self {
+            record: args.record.clone(),
+            no_record: args.no_record,
+            connect: args.connect.clone(),
+            spawn: args.spawn,
+        }
     }
 }
 

@@ -638,3 +638,24 @@ fn a_rigid_body_csv_adds_the_body_rates_after_every_other_column() {
     let first: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
     assert_eq!(first[first.len() - 3], "0.24", "the entry roll rate is the body roll rate");
 }
+
+/// `--spawn` without a `rerun` on PATH stops before the flight (exit 2, no summary, no
+/// recording) and says how to install the viewer of the SDK's version.
+#[test]
+fn spawn_without_a_viewer_on_path_exits_2_with_the_install_command() {
+    let empty = tempfile::tempdir().unwrap();
+    let cwd = tempfile::tempdir().unwrap();
+    descent()
+        .current_dir(cwd.path())
+        .env("PATH", empty.path())
+        .args(["sim", "bakry2022", "--spawn"])
+        .assert()
+        .code(2)
+        .stdout(predicate::str::is_empty())
+        .stderr(
+            predicate::str::contains("`rerun` on PATH")
+                .and(predicate::str::contains("pip install rerun-sdk==0.36.3"))
+                .and(predicate::str::contains("cargo install rerun-cli --version 0.36.3 --locked")),
+        );
+    assert!(!cwd.path().join("recordings").exists(), "no recording before the flight");
+}

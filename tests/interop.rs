@@ -1,7 +1,8 @@
 //! Recordings read by the official Python reader (rerun-sdk of the same version, in the
 //! venv `.ci/setup-python` creates): α, ω_x and altitude equal the run's CSV to the last
-//! bit, jet edges match the CSV's jet columns and the firings match the summary — after a
-//! normal end, after SIGINT or SIGTERM mid-run, and after a run that diverged.
+//! bit, jet edges match the CSV's jet columns, the firings match the summary and the limit
+//! lines the summary's criteria — after a normal end, after SIGINT or SIGTERM mid-run, after
+//! a run that diverged, and after a run streamed live to a viewer `--spawn` started.
 //!
 //! They need that reader, so they are ignored by `cargo test` (which reports them as
 //! ignored, never as passed); run them with
@@ -114,5 +115,87 @@ fn sigterm_mid_run_leaves_a_complete_recording() {
     let dir = tempfile::tempdir().unwrap();
     let out = interrupted(dir.path(), "-TERM", Duration::from_millis(2500));
     assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_reader_agrees(&python, dir.path(), &out.stdout);
+}
+
+/// The process group leader `descent --spawn` said it started (`… (pid N) …` on stderr).
+fn spawned_viewer_pid(stderr: &str) -> Option<u32> {
+    let line = stderr.lines().find(|l| l.contains("started the Rerun viewer"))?;
+    let pid = line.split("(pid ").nth(1)?.split(')').next()?;
+    pid.parse().ok()
+}
+
+/// A virtual X display for the viewer's window (Xvfb on a free display number), ended
+/// with the test; None when Xvfb is not installed.
+struct VirtualDisplay {
+    xvfb: std::process::Child,
+    name: String,
+}
+
+impl VirtualDisplay {
+    fn start() -> Option<Self> {
+        let number = (90..200).find(|n| !Path::new(&format!("/tmp/.X11-unix/X{n}")).exists())?;
+        let name = format!(":{number}");
+        let xvfb = Command::new("Xvfb")
+            .args([name.as_str(), "-screen", "0", "1600x1000x24"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .ok()?;
+        let socket = format!("/tmp/.X11-unix/X{number}");
+        for _ in 0..100 {
+            if Path::new(&socket).exists() {
+                return Some(Self { xvfb, name });
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        None
+    }
+}
+
+impl Drop for VirtualDisplay {
+    fn drop(&mut self) {
+        let _ = self.xvfb.kill();
+        let _ = self.xvfb.wait();
+    }
+}
+
+/// `--spawn` with the venv's `rerun` first on PATH (under Xvfb, which `.ci/run` installs, or
+/// the desktop's display): the viewer is started, the flight streams to it live and ends
+/// normally, and the recording file is still written, complete.
+#[cfg(unix)]
+#[test]
+#[ignore = "needs the official Python reader (see the module docs)"]
+fn spawn_starts_the_viewer_and_the_flight_ends_normally() {
+    let Some(python) = python() else { return };
+    let bin = python.parent().expect("the venv's bin folder");
+    assert!(bin.join("rerun").exists(), "the venv has no `rerun` viewer: run .ci/setup-python");
+    let display = VirtualDisplay::start();
+    let display_name = match &display {
+        Some(d) => d.name.clone(),
+        None => std::env::var("DISPLAY").expect("the viewer needs a display: install Xvfb (`.ci/run` does)"),
+    };
+    let path = std::env::join_paths(
+        std::iter::once(bin.to_path_buf())
+            .chain(std::env::split_paths(&std::env::var_os("PATH").unwrap_or_default())),
+    )
+    .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let mut args = sim_args(dir.path(), &[]);
+    args[1] = "bakry2022".into();
+    args.push("--spawn".into());
+    let out = descent().args(&args).env("PATH", path).env("DISPLAY", &display_name).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    let viewer = spawned_viewer_pid(&stderr);
+    if let Some(pid) = viewer {
+        // The viewer's whole process group (the pip launcher and the viewer it runs).
+        let _ = Command::new("kill").args(["-TERM", "--", &format!("-{pid}")]).status();
+    }
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(
+        viewer.is_some() || stderr.contains("is listening at"),
+        "no viewer was started or found: {stderr}"
+    );
+    assert!(!stderr.contains("warning"), "the venv's viewer is the SDK's version: {stderr}");
     assert_reader_agrees(&python, dir.path(), &out.stdout);
 }

@@ -1,15 +1,25 @@
 //! A recording read back with the Rerun SDK's own decoder: the entities, the timeline and
-//! exact values against the samples the simulation reported.
+//! exact values against the samples the simulation reported, the deploy criteria's limit
+//! lines, every operator command in the event log, and the layout (blueprint) showing every
+//! time series over the whole flight.
 #![cfg(feature = "rerun")]
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use descent::record::rerun::{RerunRecorder, RerunTarget, TIMELINE, jet_entity};
+use descent::control::{ControlMode, JetFault, JetId};
+use descent::integrate::ticks;
+use descent::record::rerun::{
+    ALPHA_LIMIT, MARKS, OMEGA_X_LIMIT, RerunRecorder, RerunTarget, STEP_TIMELINE, TIMELINE, jet_entity,
+};
 use descent::record::{MemoryRecorder, Recorder};
-use descent::scenario::{Override, load};
-use descent::sim::{Sim, Summary};
+use descent::scenario::{KeyPath, Override, load};
+use descent::sim::{Command, Sim, Summary};
+use rerun::blueprint::components::{QueryExpression, TimeRange, ViewClass, VisibleTimeRange};
 use rerun::external::re_log_encoding::DecoderApp;
+use rerun::external::re_sdk_types::blueprint::archetypes::{
+    TimeAxis, ViewBlueprint, ViewContents, VisibleTimeRanges,
+};
 use rerun::log::{Chunk, LogMsg};
 
 /// Entity path → rows of (time in ns, values) from every temporal chunk of the file.
@@ -144,4 +154,171 @@ fn a_rigid_body_recording_logs_the_body_rates() {
     record(&["end.max_time_s=5"], &paper);
     let (rows, _) = read_scalars(&paper);
     assert!(!rows.contains_key("/attitude/body_rate_x_rad_s"));
+}
+
+/// Every chunk of the file's blueprint store.
+fn blueprint_chunks(path: &Path) -> Vec<Chunk> {
+    let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
+    let mut chunks = Vec::new();
+    for message in DecoderApp::decode_lazy(file) {
+        let LogMsg::ArrowMsg(store, arrow) = message.unwrap() else { continue };
+        if store.kind() == rerun::StoreKind::Blueprint {
+            chunks.push(Chunk::from_arrow_msg(&arrow).unwrap());
+        }
+    }
+    chunks
+}
+
+/// The values of one component logged at `entity` in `chunks`.
+fn values_at<C: rerun::Component + Clone>(
+    chunks: &[Chunk],
+    entity: &str,
+    component: rerun::ComponentIdentifier,
+) -> Vec<C> {
+    chunks
+        .iter()
+        .filter(|c| c.entity_path().to_string() == entity)
+        .flat_map(|c| c.iter_component::<C>(component).flat_map(|row| row.to_vec()).collect::<Vec<_>>())
+        .collect()
+}
+
+/// The blueprint paths of the time series views and the queries of their contents.
+fn time_series_views(chunks: &[Chunk]) -> BTreeMap<String, Vec<String>> {
+    let class = ViewBlueprint::descriptor_class_identifier().component;
+    let mut views = BTreeMap::new();
+    for chunk in chunks {
+        let entity = chunk.entity_path().to_string();
+        let classes: Vec<ViewClass> = values_at(std::slice::from_ref(chunk), &entity, class);
+        if classes.iter().any(|c| c.as_str() == "TimeSeries") {
+            let query = ViewContents::descriptor_query().component;
+            let contents: Vec<QueryExpression> = values_at(chunks, &format!("{entity}/ViewContents"), query);
+            views.insert(entity, contents.iter().map(|q| q.0.to_string()).collect());
+        }
+    }
+    views
+}
+
+/// The layout's time series views show the whole flight: each has a time axis from the
+/// start of the data to its end and queries all of it, on both timelines (the viewer's own
+/// default, for a flight over a minute, is the cursor ± 30 s). α's and ω_x's views hold the
+/// deploy criteria.
+#[test]
+fn every_time_series_view_shows_the_whole_flight() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.rrd");
+    record(&["end.max_time_s=5"], &path);
+    let chunks = blueprint_chunks(&path);
+    let views = time_series_views(&chunks);
+    // Trajectory 5, attitude 2, jets 1, validity 4, control 4.
+    assert_eq!(views.len(), 16, "{views:?}");
+    let everything = TimeRange(rerun::datatypes::TimeRange::EVERYTHING);
+    for view in views.keys() {
+        let axis: Vec<TimeRange> =
+            values_at(&chunks, &format!("{view}/TimeAxis"), TimeAxis::descriptor_view_range().component);
+        assert_eq!(axis, [everything], "{view}: the time axis");
+        let ranges: Vec<VisibleTimeRange> = values_at(
+            &chunks,
+            &format!("{view}/VisibleTimeRanges"),
+            VisibleTimeRanges::descriptor_ranges().component,
+        );
+        let timelines: Vec<String> = ranges.iter().map(|r| r.0.timeline.to_string()).collect();
+        assert_eq!(timelines, [TIMELINE, STEP_TIMELINE], "{view}: the visible time ranges");
+        assert!(ranges.iter().all(|r| TimeRange(r.0.range) == everything), "{view}: {ranges:?}");
+    }
+    for limit in [ALPHA_LIMIT, OMEGA_X_LIMIT] {
+        let holding: Vec<&String> = views
+            .iter()
+            .filter(|(_, q)| q.iter().any(|q| q == &format!("+ {limit}")))
+            .map(|(v, _)| v)
+            .collect();
+        assert_eq!(holding.len(), 1, "{limit} is in one view: {views:?}");
+    }
+}
+
+/// The deploy criteria are series on the sample times, at the scenario's values (given here
+/// away from the defaults): one line for α, two (±) for the magnitude of ω_x.
+#[test]
+fn the_deploy_criteria_are_recorded_as_limit_lines() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.rrd");
+    let sets = ["end.max_time_s=8", "criteria.alpha_max_rad=0.07", "criteria.omega_x_max_rad_s=0.2"];
+    let (memory, _) = record(&sets, &path);
+    let (rows, statics) = read_scalars(&path);
+    for (entity, row) in [(ALPHA_LIMIT, vec![0.07]), (OMEGA_X_LIMIT, vec![0.2, -0.2])] {
+        assert!(statics.iter().any(|s| s == entity), "the style of {entity}");
+        let series = &rows[entity];
+        assert_eq!(series.len(), memory.samples.len(), "{entity}: one row per sample");
+        for (sample, (t_ns, values)) in memory.samples.iter().zip(series) {
+            assert_eq!(*t_ns, sample.t_ns, "{entity}: time");
+            assert_eq!(values, &row, "{entity} at {t_ns} ns");
+        }
+    }
+}
+
+/// Entity path → (time in ns, text) of every text log line on the timeline.
+fn read_text_logs(path: &Path) -> BTreeMap<String, Vec<(i64, String)>> {
+    let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
+    let text = rerun::TextLog::descriptor_text().component;
+    let mut logs: BTreeMap<String, Vec<(i64, String)>> = BTreeMap::new();
+    for message in DecoderApp::decode_lazy(file) {
+        let LogMsg::ArrowMsg(store, arrow) = message.unwrap() else { continue };
+        if store.kind() != rerun::StoreKind::Recording {
+            continue;
+        }
+        let chunk = Chunk::from_arrow_msg(&arrow).unwrap();
+        let Some(times) = chunk.timelines().get(&rerun::TimelineName::from(TIMELINE)) else { continue };
+        let lines: Vec<String> = chunk.iter_slices::<String>(text).flatten().map(|s| s.to_string()).collect();
+        if lines.is_empty() {
+            continue;
+        }
+        let entity = chunk.entity_path().to_string();
+        logs.entry(entity).or_default().extend(times.times_raw().iter().copied().zip(lines));
+    }
+    for lines in logs.values_mut() {
+        lines.sort();
+    }
+    logs
+}
+
+/// Each kind of operator command — a jet fault and its repair, a control mode, `set`, a
+/// manual pulse, a mark — is in the recording's event log at the sim time it took effect
+/// (the journal's), and a mark is logged apart, under its own entity.
+#[test]
+fn every_operator_command_is_in_the_event_log_at_its_time() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("commands.rrd");
+    let scenario = load("bakry2022", &[Override::parse("end.max_time_s=12").unwrap()]).unwrap();
+    let target = RerunTarget { path: Some(path.clone()), connect_url: None, exclusive: false };
+    let mut recorder = RerunRecorder::start(&scenario, &target).unwrap();
+    let mut sim = Sim::new(scenario);
+    let set = Command::Set { key: KeyPath::parse("control.a_alpha").unwrap(), value: 8.0.into() };
+    let commands = [
+        (1.0, Command::SetJetFault { jet: JetId::RollMinus, fault: JetFault::FailedOff }),
+        (2.0, Command::SetControl(ControlMode::Manual)),
+        (3.0, Command::Fire { jet: JetId::RollPlus, duration_ns: 50_000_000 }),
+        (4.0, set),
+        (5.0, Command::Mark { note: "entry interface".into() }),
+        (6.5, Command::SetJetFault { jet: JetId::RollMinus, fault: JetFault::Nominal }),
+        (7.0, Command::SetControl(ControlMode::BELLMAN)),
+    ];
+    for (at_s, command) in commands {
+        sim.advance_to(ticks(at_s), &mut recorder);
+        sim.apply(command, &mut recorder).unwrap();
+    }
+    sim.run(&mut recorder);
+    recorder.finish(&sim.summary()).unwrap();
+
+    let logs = read_text_logs(&path);
+    let journal = sim.journal();
+    assert_eq!(journal.len(), 7);
+    for entry in journal {
+        let line = (entry.t_ns, format!("operator: {}", entry.command.describe()));
+        let (entity, elsewhere) =
+            if matches!(entry.command, Command::Mark { .. }) { (MARKS, "/log") } else { ("/log", MARKS) };
+        assert!(logs[entity].contains(&line), "{line:?} in {entity}: {logs:?}");
+        assert!(!logs.get(elsewhere).is_some_and(|l| l.contains(&line)), "{line:?} also in {elsewhere}");
+    }
+    let marks = &logs[MARKS];
+    assert_eq!(marks.len(), 1, "{marks:?}");
+    assert!(marks[0].0 >= ticks(5.0) && marks[0].1.ends_with("mark: entry interface"), "{marks:?}");
 }

@@ -2,6 +2,8 @@
 //! copy for tests, and (feature `rerun`) a Rerun recording. Each is told when the run is
 //! over so it can flush; a recorder's I/O error is reported once, at the end.
 
+#[cfg(feature = "rerun")]
+pub mod blueprint;
 pub mod csv;
 pub mod fields;
 pub mod memory;
@@ -10,6 +12,8 @@ pub mod rerun;
 #[cfg(feature = "rerun")]
 pub mod rrd_file;
 pub mod table;
+#[cfg(feature = "rerun")]
+pub mod viewer;
 
 pub use self::csv::CsvRecorder;
 pub use memory::MemoryRecorder;

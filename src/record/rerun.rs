@@ -7,12 +7,15 @@
 use std::path::{Path, PathBuf};
 
 use nalgebra::{UnitQuaternion, Vector3};
+use rerun::blueprint::components::{Corner2D, PanelState, VisibleTimeRange};
 use rerun::blueprint::{
-    Blueprint, BlueprintActivation, ContainerLike, Horizontal, Tabs, TextDocumentView, TextLogView,
-    TimePanel, TimeSeriesView, Vertical,
+    Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Tabs,
+    TextDocumentView, TextLogView, TimePanel, TimeSeriesView, Vertical,
 };
-use rerun::{RecordingStream, RecordingStreamBuilder, TimeColumn};
+use rerun::external::re_sdk_types::blueprint::archetypes::{PlotLegend, TimeAxis, VisibleTimeRanges};
+use rerun::{EntityPath, RecordingStream, RecordingStreamBuilder, TimeColumn};
 
+use super::blueprint::{self, ViewProperties, view_path};
 use super::rrd_file::{RrdFileSink, SinkHealth};
 use super::{Recorder, fields};
 use crate::control::JetId;
@@ -30,6 +33,19 @@ pub const STEP_TIMELINE: &str = "step";
 const BATCH_SAMPLES: usize = 2048;
 /// How long the end of a run waits for a live viewer to take the data.
 const VIEWER_FLUSH_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(10);
+/// The deploy criterion on α, drawn as a line in α's view.
+pub const ALPHA_LIMIT: &str = "/criteria/alpha_max_rad";
+/// The deploy criterion on |ω_x|, drawn as two lines (±) in ω_x's view.
+pub const OMEGA_X_LIMIT: &str = "/criteria/omega_x_max_rad_s";
+/// Operator marks: text log entries of their own, so the event log shows them apart.
+pub const MARKS: &str = "/events/marks";
+/// How `Sim::apply` logs a mark: `operator: ` and the command's description (`mark: NOTE`).
+const MARK_PREFIX: &str = "operator: mark: ";
+/// Marks are drawn in this colour (RGBA) in the event log.
+const MARK_COLOR: u32 = 0x4FC3F7FF;
+/// The limit lines' colour (RGBA) and width (UI points): grey and thin beside the data.
+const LIMIT_COLOR: u32 = 0x9E9E9EFF;
+const LIMIT_WIDTH: f32 = 1.0;
 /// Wall time between two flushes of the buffered series to the file: a run killed hard
 /// loses at most this much.
 const FLUSH_EVERY: std::time::Duration = std::time::Duration::from_secs(1);
@@ -65,6 +81,13 @@ pub enum RerunError {
     NoViewer { address: String, message: String },
     #[error("recording: {0}")]
     Sdk(String),
+}
+
+/// The value of `RERUN` when it turns the SDK off (`off`, `0`, `false`, `no`).
+pub fn disabled_by_env() -> Option<String> {
+    std::env::var("RERUN")
+        .ok()
+        .filter(|value| matches!(value.to_ascii_lowercase().as_str(), "off" | "0" | "false" | "no"))
 }
 
 /// Checks that something accepts connections at the viewer URL's host and port, so a
@@ -107,6 +130,29 @@ pub fn jet_entity(jet: JetId) -> &'static str {
     }
 }
 
+/// A deploy criterion drawn as a constant series on the sample times: its entity, the
+/// values of one row and their names.
+struct LimitSeries {
+    path: &'static str,
+    row: Vec<f64>,
+    names: Vec<&'static str>,
+}
+
+/// The α and ω_x deploy criteria of `scenario` (the summary judges |α| and |ω_x| against
+/// them). α is a spatial angle of attack, never negative, so it gets one line; ω_x is a
+/// signed rate, so its magnitude criterion gets two, at ±.
+fn limit_series(scenario: &Scenario) -> [LimitSeries; 2] {
+    let criteria = &scenario.criteria;
+    [
+        LimitSeries { path: ALPHA_LIMIT, row: vec![criteria.alpha_max_rad], names: vec!["alpha limit"] },
+        LimitSeries {
+            path: OMEGA_X_LIMIT,
+            row: vec![criteria.omega_x_max_rad_s, -criteria.omega_x_max_rad_s],
+            names: vec!["omega_x limit", "-omega_x limit"],
+        },
+    ]
+}
+
 /// Buffered rows of one jet: on/off edges and firings.
 #[derive(Default)]
 struct JetBuffer {
@@ -121,6 +167,7 @@ struct JetBuffer {
 pub struct RerunRecorder {
     rec: Option<RecordingStream>,
     series: Vec<Series>,
+    limits: [LimitSeries; 2],
     sample_ns: Vec<i64>,
     sample_steps: Vec<i64>,
     attitude: Vec<rerun::Quaternion>,
@@ -141,9 +188,7 @@ impl RerunRecorder {
     /// Opens the recording (creating the file's folder), and logs what does not change: the
     /// layout, the scenario, the capsule's shape and the series styles.
     pub fn start(scenario: &Scenario, target: &RerunTarget) -> Result<Self, RerunError> {
-        if let Ok(value) = std::env::var("RERUN")
-            && matches!(value.to_ascii_lowercase().as_str(), "off" | "0" | "false" | "no")
-        {
+        if let Some(value) = disabled_by_env() {
             return Err(RerunError::Disabled(value));
         }
         let (rec, file_health) = open_stream(target)?;
@@ -153,6 +198,7 @@ impl RerunRecorder {
             series: fields::series_for(scenario.attitude.model)
                 .map(|(path, _, read)| Series { path, read, values: Vec::with_capacity(BATCH_SAMPLES) })
                 .collect(),
+            limits: limit_series(scenario),
             sample_ns: Vec::with_capacity(BATCH_SAMPLES),
             sample_steps: Vec::with_capacity(BATCH_SAMPLES),
             attitude: Vec::with_capacity(BATCH_SAMPLES),
@@ -192,12 +238,32 @@ impl RerunRecorder {
         }
     }
 
-    fn log_static(&mut self, scenario: &Scenario) -> rerun::RecordingStreamResult<()> {
+    fn log_static(&mut self, scenario: &Scenario) -> Result<(), RerunError> {
+        self.log_layout()?;
+        self.log_styles(scenario).map_err(|e| RerunError::Sdk(e.to_string()))
+    }
+
+    fn log_layout(&self) -> Result<(), RerunError> {
         let Some(rec) = self.stream() else { return Ok(()) };
-        default_blueprint().send(rec, BlueprintActivation { make_active: true, make_default: true })?;
+        let (layout, properties) = default_blueprint();
+        let activation = BlueprintActivation { make_active: true, make_default: true };
+        blueprint::send(rec, &layout, &properties, activation).map_err(|e| RerunError::Sdk(e.to_string()))
+    }
+
+    /// The scenario, the capsule's shape and the series' names and styles.
+    fn log_styles(&self, scenario: &Scenario) -> rerun::RecordingStreamResult<()> {
+        let Some(rec) = self.stream() else { return Ok(()) };
         rec.log_static("/scenario", &rerun::TextDocument::from_markdown(scenario_markdown(scenario)))?;
         for (path, name, _) in fields::series_for(scenario.attitude.model) {
             rec.log_static(path, &rerun::SeriesLines::new().with_names([name]))?;
+        }
+        for limit in &self.limits {
+            let count = limit.row.len();
+            let lines = rerun::SeriesLines::new()
+                .with_names(limit.names.iter().copied())
+                .with_colors(std::iter::repeat_n(LIMIT_COLOR, count))
+                .with_widths(std::iter::repeat_n(LIMIT_WIDTH, count));
+            rec.log_static(limit.path, &lines)?;
         }
         for jet in JetId::ALL {
             let lines = rerun::SeriesLines::new()
@@ -256,6 +322,13 @@ impl RerunRecorder {
             }
             let transform =
                 rerun::Transform3D::update_fields().with_many_quaternion(self.attitude.iter().copied());
+            for limit in &self.limits {
+                let rows = self.sample_ns.len();
+                let values =
+                    rerun::Scalars::new(limit.row.iter().copied().cycle().take(rows * limit.row.len()));
+                let lengths = std::iter::repeat_n(limit.row.len(), rows);
+                rec.send_columns(limit.path, times(), values.columns(lengths)?)?;
+            }
             rec.send_columns("/world/capsule", times(), transform.columns_of_unit_batches()?)?;
             let arrows = rerun::Arrows3D::update_fields().with_vectors(self.velocity.iter().copied());
             rec.send_columns("/world/velocity", times(), arrows.columns_of_unit_batches()?)?;
@@ -377,22 +450,48 @@ fn duration_column(times_ns: &[i64]) -> TimeColumn {
     TimeColumn::new_duration_nanos(TIMELINE, times_ns.iter().copied())
 }
 
+/// Row shares of the left column (trajectory, attitude, jets, validity, control): α and ω_x,
+/// what a rehearsal watches, get twice the height.
+const ROW_SHARES: [f32; 5] = [1.0, 2.0, 1.0, 1.0, 1.0];
+
 /// The layout a recording opens with: time series grouped in tabs on the left (one
-/// quantity per view, so scales do not clash), the capsule, the event log and the documents
-/// on the right; the time cursor follows the newest data.
-fn default_blueprint() -> Blueprint {
-    let view = |name: &str, entities: &[&str]| -> ContainerLike {
-        TimeSeriesView::new(name)
-            .with_origin("/")
+/// quantity per view, so scales do not clash), each showing the whole flight, α and ω_x
+/// larger and with the deploy criteria; the capsule, the event log (with the operator's
+/// marks) and the documents on the right; the side panels and the time panel collapsed to
+/// leave the plots the room; the time cursor follows the newest data.
+fn default_blueprint() -> (Blueprint, ViewProperties) {
+    let mut properties = ViewProperties::default();
+    let mut series = |name: &str, origin: &str, entities: &[String], legend: Option<Corner2D>| {
+        let view: ContainerLike = TimeSeriesView::new(name)
+            .with_origin(origin)
             .with_contents(entities.iter().map(|e| format!("+ {e}")))
-            .into()
+            .into();
+        if let Some(path) = view_path(&view) {
+            show_whole_flight(&mut properties, &path);
+            if let Some(corner) = legend {
+                properties.add(&path, &PlotLegend::new().with_corner(corner));
+            }
+        }
+        view
     };
-    let jets = TimeSeriesView::new("Jets on/off")
-        .with_origin("/jets")
-        .with_contents(JetId::ALL.map(|jet| format!("+ /jets/{}/on", jet_entity(jet))));
-    let firings = TimeSeriesView::new("Firing durations (s)")
-        .with_origin("/jets")
-        .with_contents(JetId::ALL.map(|jet| format!("+ /jets/{}/firing_duration_s", jet_entity(jet))));
+    let owned = |entities: &[&str]| entities.iter().map(|e| e.to_string()).collect::<Vec<_>>();
+    // α and ω_x converge towards the bottom right: their legends go top right.
+    let legend = Some(Corner2D::RightTop);
+    let attitude = Horizontal::new([
+        series(
+            "alpha (rad)",
+            "/",
+            &owned(&["/attitude/alpha_rad", "/attitude/alpha_avg_rad", ALPHA_LIMIT]),
+            legend,
+        ),
+        series(
+            "omega_x (rad/s)",
+            "/",
+            &owned(&["/attitude/omega_x_rad_s", "/attitude/omega_x_avg_rad_s", OMEGA_X_LIMIT]),
+            legend,
+        ),
+    ]);
+    let mut view = |name: &str, entities: &[&str]| series(name, "/", &owned(entities), None);
     let trajectory = Tabs::new([
         view("Altitude (m)", &["/trajectory/altitude_m"]),
         view("Speed (m/s)", &["/trajectory/velocity_m_s"]),
@@ -400,37 +499,30 @@ fn default_blueprint() -> Blueprint {
         view("Mach", &["/trajectory/mach"]),
         view("Flight-path angle (rad)", &["/trajectory/flight_path_angle_rad"]),
     ]);
-    let attitude = Horizontal::new([
-        view(
-            "alpha (rad): simulated and averaged prediction",
-            &["/attitude/alpha_rad", "/attitude/alpha_avg_rad"],
-        ),
-        view(
-            "omega_x (rad/s): simulated and averaged prediction",
-            &["/attitude/omega_x_rad_s", "/attitude/omega_x_avg_rad_s"],
-        ),
-    ]);
     let validity = Tabs::new([
         view("k_alpha and its bound", &["/validity/k_alpha", "/validity/k_alpha_bound"]),
         view("Phase rate vs eps*K (rad/s)", &["/validity/phase_rate_rad_s", "/validity/decay_limit_rad_s"]),
         view("k_omega", &["/validity/k_omega"]),
         view("theta (rad)", &["/attitude/theta_rad"]),
     ]);
-    let control = Tabs::new([
+    let mut control = vec![
         view("Roll torque (N*m)", &["/control/torque/roll_cmd_n_m", "/control/torque/roll_n_m"]),
         view(
             "Transverse torque (N*m)",
             &["/control/torque/transverse_cmd_n_m", "/control/torque/transverse_n_m"],
         ),
         view("Propellant used (kg)", &["/control/propellant_kg"]),
-        firings.into(),
-    ]);
-    Blueprint::new(Horizontal::new([
-        Vertical::new([trajectory.into(), attitude.into(), jets.into(), validity.into(), control.into()])
+    ];
+    let per_jet = |leaf: &str| JetId::ALL.map(|jet| format!("/jets/{}/{leaf}", jet_entity(jet)));
+    let jets = series("Jets on/off", "/jets", &per_jet("on"), None);
+    control.push(series("Firing durations (s)", "/jets", &per_jet("firing_duration_s"), None));
+    let layout = Blueprint::new(Horizontal::new([
+        Vertical::new([trajectory.into(), attitude.into(), jets, validity.into(), Tabs::new(control).into()])
+            .with_row_shares(ROW_SHARES)
             .into(),
         Vertical::new([
             rerun::blueprint::Spatial3DView::new("Capsule").with_origin("/world").into(),
-            TextLogView::new("Events").with_origin("/log").into(),
+            TextLogView::new("Events").with_origin("/").with_contents(["+ /log", "+ /events/**"]).into(),
             Tabs::new([
                 TextDocumentView::new("Summary").with_origin("/summary").into(),
                 TextDocumentView::new("Scenario").with_origin("/scenario").into(),
@@ -441,11 +533,27 @@ fn default_blueprint() -> Blueprint {
         .into(),
     ]))
     .with_auto_views(false)
+    .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))
+    .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
     .with_time_panel(
         TimePanel::new()
+            .with_state(PanelState::Collapsed)
             .with_timeline(TIMELINE)
             .with_play_state(rerun::blueprint::components::PlayState::Following),
-    )
+    );
+    (layout, properties)
+}
+
+/// Makes a time series view show the whole flight on both timelines: its time axis spans
+/// the recording from start to end, and it queries all the data. (Without this the viewer
+/// shows the cursor ± 30 s for any flight over a minute, and α's convergence is off screen.)
+fn show_whole_flight(properties: &mut ViewProperties, view: &EntityPath) {
+    let everything = rerun::datatypes::TimeRange::EVERYTHING;
+    properties.add(view, &TimeAxis::new().with_view_range(everything));
+    let ranges = [TIMELINE, STEP_TIMELINE].map(|timeline| {
+        VisibleTimeRange(rerun::datatypes::VisibleTimeRange { timeline: timeline.into(), range: everything })
+    });
+    properties.add(view, &VisibleTimeRanges::new(ranges));
 }
 
 fn scenario_markdown(scenario: &Scenario) -> String {
@@ -593,7 +701,12 @@ impl Observer for RerunRecorder {
             Level::Error => rerun::TextLogLevel::ERROR,
         };
         let Some(rec) = self.at_time(entry.t_ns) else { return };
-        let result = rec.log("/log", &rerun::TextLog::new(entry.text.as_str()).with_level(level));
+        let line = rerun::TextLog::new(entry.text.as_str()).with_level(level);
+        let result = if entry.text.starts_with(MARK_PREFIX) {
+            rec.log(MARKS, &line.with_color(rerun::Color::from_u32(MARK_COLOR)))
+        } else {
+            rec.log("/log", &line)
+        };
         self.keep_error(result);
     }
 }

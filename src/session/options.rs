@@ -14,6 +14,9 @@ pub struct RecordOptions {
     pub no_record: bool,
     /// Stream to a live viewer at this address (empty: the default address).
     pub connect: Option<String>,
+    /// Start the Rerun viewer (`rerun` on PATH) and stream to it live; the file is still
+    /// written unless `no_record`.
+    pub spawn: bool,
 }
 
 /// The outputs of a run.

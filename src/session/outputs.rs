@@ -1,6 +1,7 @@
 //! Opening a run's outputs before it starts, so that a bad path fails fast (exit 2) and
 //! nothing is truncated in vain: the CSV and the Rerun recording, with its default name
-//! created atomically (two runs started in the same second get two files). An output may
+//! created atomically (two runs started in the same second get two files), streamed to a
+//! viewer with `--connect` or to one `--spawn` starts. An output may
 //! not be one of the run's inputs (the scenario file, its atmosphere table) nor another
 //! output.
 
@@ -53,7 +54,7 @@ pub fn open(
             .map_err(Failure::setup)?;
     }
     let mut outputs = Outputs { recorders: Vec::new(), recording_path: None, notes: Vec::new() };
-    open_recording(scenario, &output.recording, default, &mut outputs)?;
+    open_recording(scenario, &output.recording, default, output.quiet, &mut outputs)?;
     if let Some(path) = &output.csv {
         let csv = CsvRecorder::create(path, scenario.attitude.model)
             .with_context(|| format!("cannot write CSV to {}", path.display()))
@@ -147,21 +148,37 @@ fn open_recording(
     scenario: &Scenario,
     args: &RecordOptions,
     default: RecordByDefault,
+    quiet: bool,
     outputs: &mut Outputs,
 ) -> Result<(), Failure> {
-    use crate::record::rerun::{RerunError, RerunRecorder, RerunTarget, connect_url};
-    let explicit = args.record.is_some() || args.connect.is_some();
-    let connect_url = args.connect.as_deref().map(|a| connect_url(Some(a)));
-    let by_default = args.record.is_none() && args.connect.is_none() && default == RecordByDefault::Yes;
-    if args.no_record || (args.record.is_none() && connect_url.is_none() && !by_default) {
+    use crate::record::rerun::{RerunError, RerunRecorder, RerunTarget, connect_url, disabled_by_env};
+    let explicit = args.record.is_some() || args.connect.is_some() || args.spawn;
+    // `--connect` streams instead of the default file; `--spawn` beside it.
+    let by_default =
+        !args.no_record && args.record.is_none() && args.connect.is_none() && default == RecordByDefault::Yes;
+    let path = if args.no_record { None } else { args.record.clone() };
+    if path.is_none() && !by_default && args.connect.is_none() && !args.spawn {
         return Ok(());
     }
+    if let Some(value) = disabled_by_env() {
+        if explicit {
+            return Err(Failure::setup(RerunError::Disabled(value)));
+        }
+        outputs.notes.push(format!("RERUN={value} is set: no recording written"));
+        return Ok(());
+    }
+    let connect_url = match (&args.connect, args.spawn) {
+        (Some(address), _) => Some(connect_url(Some(address))),
+        (None, true) => Some(spawn_viewer(quiet)?),
+        (None, false) => None,
+    };
     let started = if by_default {
         // Each candidate is created only if it does not exist: the first free one wins.
         let folder = Path::new(RECORDINGS_FOLDER);
         let mut result = Err(RerunError::Exists { path: folder.to_path_buf() });
         for path in default_candidates(&scenario.name, folder, "rrd") {
-            let target = RerunTarget { path: Some(path.clone()), connect_url: None, exclusive: true };
+            let target =
+                RerunTarget { path: Some(path.clone()), connect_url: connect_url.clone(), exclusive: true };
             result = RerunRecorder::start(scenario, &target).map(|r| (r, Some(path)));
             if !matches!(result, Err(RerunError::Exists { .. })) {
                 break;
@@ -169,21 +186,38 @@ fn open_recording(
         }
         result
     } else {
-        let target = RerunTarget { path: args.record.clone(), connect_url, exclusive: false };
-        RerunRecorder::start(scenario, &target).map(|r| (r, args.record.clone()))
+        let target = RerunTarget { path: path.clone(), connect_url, exclusive: false };
+        RerunRecorder::start(scenario, &target).map(|r| (r, path))
     };
-    match started {
-        Ok((recorder, path)) => {
-            outputs.recording_path = path;
-            outputs.recorders.push(Box::new(recorder));
-            Ok(())
-        }
-        Err(RerunError::Disabled(value)) if !explicit => {
-            outputs.notes.push(format!("RERUN={value} is set: no recording written"));
-            Ok(())
-        }
-        Err(e) => Err(Failure::setup(e)),
+    let (recorder, path) = started.map_err(Failure::setup)?;
+    outputs.recording_path = path;
+    outputs.recorders.push(Box::new(recorder));
+    Ok(())
+}
+
+/// `--spawn`: starts the viewer on PATH at the default port (or finds one listening there)
+/// and returns its URL; a viewer of another version is used with a warning.
+#[cfg(feature = "rerun")]
+fn spawn_viewer(quiet: bool) -> Result<String, Failure> {
+    use crate::record::viewer::{self, Executable};
+    let executable = Executable::find().map_err(Failure::setup)?;
+    if let Some(warning) = executable.version_warning() {
+        super::say(&format!("warning: {warning}"));
     }
+    let started = viewer::start(&executable, rerun::DEFAULT_SERVER_PORT).map_err(Failure::setup)?;
+    match started.pid {
+        _ if quiet => {}
+        Some(pid) => super::say(&format!(
+            "started the Rerun viewer {} (pid {pid}), streaming to it at {}",
+            executable.path.display(),
+            started.address
+        )),
+        None => super::say(&format!(
+            "a Rerun viewer is listening at {} already: streaming to it",
+            started.address
+        )),
+    }
+    Ok(started.url)
 }
 
 #[cfg(not(feature = "rerun"))]
@@ -191,9 +225,10 @@ fn open_recording(
     _scenario: &Scenario,
     args: &RecordOptions,
     _default: RecordByDefault,
+    _quiet: bool,
     outputs: &mut Outputs,
 ) -> Result<(), Failure> {
-    if args.record.is_some() || args.connect.is_some() {
+    if args.record.is_some() || args.connect.is_some() || args.spawn {
         return Err(Failure::setup(anyhow::anyhow!("this build has no Rerun support (feature `rerun`)")));
     }
     outputs.notes.push("built without the `rerun` feature: no recording written".to_string());

@@ -14,7 +14,9 @@ What is checked (the recording is read with the official dataframe reader, as a 
   c. each jet's 0/1 on-series, read as a step function, equals the CSV's jet column at
      every CSV row;
   d. firings logged per jet + stuck-on events = the summary's pulse count;
-  e. /scenario and /summary are static TextDocuments with text.
+  e. /scenario and /summary are static TextDocuments with text;
+  f. the deploy criteria's limit lines have a row at every CSV time holding the summary's
+     limit (one line for alpha, two at +/- for omega_x).
 
 How the reader treats rows at equal times (measured on rerun-sdk 0.36.3; the edge-order case
 of make_fake_recording.py depends on it): the dataframe gives ONE row per distinct index
@@ -85,6 +87,11 @@ REQUIRED_SCALARS = [
 # Of a jet's entities (on, firing_duration_s, firing_impulse_n_s) only `on` must exist: a
 # jet that never fires may have no rows at all (check c then takes it as off throughout, and
 # check d counts zero firings).
+# (entity, the summary's criterion it draws, the sign of each of its lines) for check f.
+LIMIT_SERIES = [
+    ("/criteria/alpha_max_rad", "|alpha| rad", [1.0]),
+    ("/criteria/omega_x_max_rad_s", "|omega_x| rad/s", [1.0, -1.0]),
+]
 STATIC_DOCUMENTS = ["/scenario", "/summary"]
 TEXT_LOG = "/log"
 
@@ -341,6 +348,31 @@ def check_firings(store: ChunkStore, jets: dict[str, str], summary: dict, report
             )
 
 
+def check_limits(store: ChunkStore, data: Csv, summary: dict, report: Report) -> None:
+    """f. Each limit series is the summary's limit, at exactly the CSV's times."""
+    limits = {c["name"]: c["limit"] for c in summary.get("criteria", [])}
+    csv_times = sorted(bits(t) for t in data.times)
+    for path, criterion, signs in LIMIT_SERIES:
+        check = f"f{path}"
+        if criterion not in limits:
+            report.fail(check, f"the summary has no criterion {criterion!r}")
+            continue
+        expected = [sign * limits[criterion] for sign in signs]
+        table = store.reader(index=TIMELINE, contents=[entity(path)]).to_arrow_table()
+        column = f"{entity(path)}:{SCALAR}"
+        if column not in table.column_names:
+            report.fail(check, f"missing {path} (Scalars)")
+            continue
+        times = pc.cast(table[TIMELINE], pa.int64()).to_pylist()
+        rows = [(t, v) for t, v in zip(times, table[column].to_pylist()) if v is not None]
+        got_times = sorted(bits(seconds(t)) for t, _ in rows)
+        if got_times != csv_times:
+            report.fail(check, f"{len(rows)} rows, not at the CSV's {len(csv_times)} times")
+        wrong = [(t, v) for t, v in rows if not (len(v) == len(expected) and all(map(same_float, v, expected)))]
+        for t, v in wrong[:MAX_SHOWN]:
+            report.fail(check, f"at {t} ns: {v}, expected {expected}")
+
+
 def check_documents(store: ChunkStore, report: Report) -> None:
     """e. /scenario and /summary are static TextDocuments with non-empty text."""
     schema = store.schema()
@@ -382,6 +414,7 @@ def main(argv: list[str]) -> int:
     if check_layout(store, jets, report):
         check_series(store, data, report)
         check_jets(store, jets, data, report)
+        check_limits(store, data, summary, report)
     check_firings(store, jets, summary, report)
     check_documents(store, report)
 
@@ -389,7 +422,7 @@ def main(argv: list[str]) -> int:
         report.print()
         return 1
     print(f"OK: {rrd_path}: {len(data.times)} samples, {len(COMPARED_SERIES)} series bit-exact, "
-          f"jets ({', '.join(jets.values())}) consistent, pulse counts and static documents match")
+          f"jets ({', '.join(jets.values())}) consistent, pulse counts, limit lines and static documents match")
     return 0
 
 

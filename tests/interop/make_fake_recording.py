@@ -16,6 +16,7 @@ it exactly. Jet entities are `/jets/roll+/...` (symbols, the planned layout) or
   edge-order  one jet edge is logged new value first, then old value
   jet-csv     one CSV jet cell is flipped
   pulses      the summary claims one more roll+ pulse
+  limit       one row of the omega_x limit lines is off the summary's limit
 
 Prints the three paths, space-separated, on stdout (a temp dir unless --out is given).
 """
@@ -33,11 +34,14 @@ import numpy as np
 import rerun as rr
 
 # The layout the checker requires (one list, in the checker).
+from check_recording import LIMIT_SERIES  # noqa: E402
 from check_recording import REQUIRED_SCALARS as SCALARS  # noqa: E402
 
 JETS = ["roll+", "roll-", "transverse+", "transverse-"]
 WORDS = {"roll+": "roll_plus", "roll-": "roll_minus", "transverse+": "transverse_plus", "transverse-": "transverse_minus"}
 THRUST_N = 40.0
+# The deploy criteria in the fake summary, by the summary's criterion name.
+LIMITS = {"|alpha| rad": 0.1, "|omega_x| rad/s": 0.07}
 
 # Samples every 50 ms and a last one off the grid, as a run that ends on an event.
 SAMPLE_NS = [k * 50_000_000 for k in range(20)] + [987_654_321]
@@ -157,6 +161,11 @@ def log_sample(rec: rr.RecordingStream, k: int, ns: int, perturb: str) -> None:
             rec.set_time("sim_time", duration=np.timedelta64(ns, "ns"))
             continue
         rec.log(path, rr.Scalars(value))
+    for path, criterion, signs in LIMIT_SERIES:
+        row = [sign * LIMITS[criterion] for sign in signs]
+        if perturb == "limit" and k == 9 and len(row) > 1:
+            row[1] = -row[0] * 2.0
+        rec.log(path, rr.Scalars(row))
     if perturb == "duplicate" and k == 3:
         rec.log("/attitude/omega_x_rad_s", rr.Scalars(values["/attitude/omega_x_rad_s"]))
 
@@ -206,10 +215,17 @@ def make_summary(perturb: str) -> dict:
         pulses[jet] += stuck[jet]  # a stuck-on jet counts as a pulse, as in the simulator
     if perturb == "pulses":
         pulses["roll+"] += 1
-    return {"scenario": "fake", "end_reason": "time_limit", "pulses": pulses, "stuck_on_events": stuck}
+    criteria = [{"name": name, "value": 0.0, "limit": limit, "met": True} for name, limit in LIMITS.items()]
+    return {
+        "scenario": "fake",
+        "end_reason": "time_limit",
+        "pulses": pulses,
+        "stuck_on_events": stuck,
+        "criteria": criteria,
+    }
 
 
-PERTURBATIONS = ["none", "alpha-ulp", "time-ns", "duplicate", "edge-order", "jet-csv", "pulses"]
+PERTURBATIONS = ["none", "alpha-ulp", "time-ns", "duplicate", "edge-order", "jet-csv", "pulses", "limit"]
 
 
 def main() -> None:
