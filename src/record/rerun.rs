@@ -139,8 +139,9 @@ struct LimitSeries {
 }
 
 /// The α and ω_x deploy criteria of `scenario` (the summary judges |α| and |ω_x| against
-/// them). α is a spatial angle of attack, never negative, so it gets one line; ω_x is a
-/// signed rate, so its magnitude criterion gets two, at ±.
+/// them). α is a spatial angle of attack, whose equations hold for α ≥ 0 (a flight below
+/// is flagged as leaving the model's branch), so it gets one line; ω_x is a signed rate, so
+/// its magnitude criterion gets two, at ±.
 fn limit_series(scenario: &Scenario) -> [LimitSeries; 2] {
     let criteria = &scenario.criteria;
     [
