@@ -4,7 +4,13 @@
 //! - recorded / unrecorded for a full `bakry2022` descent at fixed 0.01 ms steps (about
 //!   15.6 million steps) logged at 100 Hz (goal: at most 1.2×), and logging every step.
 //!
+//! - a console rewind at the end of a whole flight (back 10 s): the recorder's part (the
+//!   recording written again) alone, and the whole rewind (re-flight included) with and
+//!   without the recorder, at the scenario's output rate (0.1 s) and at 0.01 s (about 16k
+//!   samples); the console's budget is one frame at x1, 50 ms.
+//!
 //! cargo bench --bench recording        (best of 3 wall-clock runs each; takes about a minute)
+//! cargo bench --bench recording -- rewind     (the rewinds only)
 
 use std::time::Instant;
 
@@ -53,6 +59,10 @@ fn best_of(n: usize, mut f: impl FnMut() -> (f64, u64, u64)) -> (f64, u64, u64) 
 }
 
 fn main() {
+    if std::env::args().any(|a| a == "rewind") {
+        rewinds();
+        return;
+    }
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("bench.rrd");
 
@@ -89,4 +99,91 @@ fn main() {
         recorded / plain,
         bytes as f64 / 1e6
     );
+}
+
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
+}
+
+/// A whole flight recorded to `path`, flown to its end: its recorder and summary.
+fn recorded_flight(
+    scenario: &Scenario,
+    path: &std::path::Path,
+) -> (Box<dyn Recorder>, descent::sim::Summary) {
+    let target = RerunTarget { path: Some(path.to_path_buf()), connect_url: None, exclusive: false };
+    let mut recorder: Box<dyn Recorder> = Box::new(RerunRecorder::start(scenario, &target).unwrap());
+    let mut sim = Sim::new(scenario.clone());
+    sim.run(&mut recorder);
+    (recorder, sim.summary())
+}
+
+/// The rewind's times at the end of `scenario`'s flight: (from, to) in ns.
+fn end_and_back(scenario: &Scenario) -> (i64, i64) {
+    let mut sim = Sim::new(scenario.clone());
+    sim.run(&mut ());
+    (sim.t_ns(), sim.t_ns() - descent::integrate::ticks(10.0))
+}
+
+/// The console's rewind, `Flight::rewind` with the console's history as the view, median
+/// of `n`: each time the flight flies on to its end first (a new 10 s branch each time).
+fn console_rewinds(scenario: &Scenario, recorders: impl Fn() -> Vec<Box<dyn Recorder>>, n: usize) -> f64 {
+    use descent::session::{Flight, Interrupt};
+    use descent::tui::history::History;
+    let mut flight = Flight::new(scenario.clone(), History::default(), recorders());
+    let never = Interrupt::never();
+    let times = (0..n)
+        .map(|_| {
+            flight.run_to_end(&never).unwrap();
+            let back_to_ns = flight.sim().t_ns() - descent::integrate::ticks(10.0);
+            let start = Instant::now();
+            flight.rewind(back_to_ns, History::default()).unwrap();
+            start.elapsed().as_secs_f64()
+        })
+        .collect();
+    flight.finish();
+    median(times)
+}
+
+fn rewinds() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("rewind.rrd");
+    for (label, sets) in
+        [("output every 0.1 s", vec![]), ("output every 0.01 s", vec!["output.sample_every_s=0.01"])]
+    {
+        let scenario = scenario(&sets);
+        let (from_ns, to_ns) = end_and_back(&scenario);
+        let (alone, in_place): (Vec<f64>, Vec<f64>) = (0..5)
+            .map(|_| {
+                let (mut recorder, summary) = recorded_flight(&scenario, &file);
+                let start = Instant::now();
+                recorder.rewind(1, from_ns, to_ns);
+                let took = start.elapsed().as_secs_f64();
+                assert!(recorder.error().is_none(), "{:?}", recorder.error());
+                // The end waits for the rewritten file to be in place (and writes the footer).
+                recorder.finish(&summary).unwrap();
+                (took, start.elapsed().as_secs_f64())
+            })
+            .unzip();
+        let bytes = std::fs::metadata(&file).map_or(0, |m| m.len());
+        let recorded = console_rewinds(
+            &scenario,
+            || {
+                let target = RerunTarget { path: Some(file.clone()), connect_url: None, exclusive: false };
+                vec![Box::new(RerunRecorder::start(&scenario, &target).unwrap()) as Box<dyn Recorder>]
+            },
+            9,
+        );
+        let plain = console_rewinds(&scenario, Vec::new, 9);
+        println!(
+            "rewind at the end of a whole flight, {label}: the recorder's part {:.1} ms (median of 5; the \
+             rewritten file, {:.2} MB, in place and finished {:.1} ms after the rewind began); the console's \
+             whole rewind {:.1} ms recorded, {:.1} ms unrecorded (medians of 9); budget 50 ms",
+            median(alone) * 1e3,
+            bytes as f64 / 1e6,
+            median(in_place) * 1e3,
+            recorded * 1e3,
+            plain * 1e3
+        );
+    }
 }

@@ -2,7 +2,8 @@
 //! venv `.ci/setup-python` creates): α, ω_x and altitude equal the run's CSV to the last
 //! bit, jet edges match the CSV's jet columns, the firings match the summary and the limit
 //! lines the summary's criteria — after a normal end, after SIGINT or SIGTERM mid-run, after
-//! a run that diverged, and after a run streamed live to a viewer `--spawn` started.
+//! a run that diverged, after a run streamed live to a viewer `--spawn` started, and after a
+//! console rewind (the final flight on the flight's entities, the abandoned branch apart).
 //!
 //! They need that reader, so they are ignored by `cargo test` (which reports them as
 //! ignored, never as passed); run them with
@@ -26,8 +27,8 @@ fn python() -> Option<PathBuf> {
     Some(candidate)
 }
 
-/// Runs the checker on a run's three outputs and asserts it passes.
-fn assert_reader_agrees(python: &Path, dir: &Path, stdout: &[u8]) {
+/// Runs the checker on a run's three outputs, asserts it passes and returns its report.
+fn assert_reader_agrees(python: &Path, dir: &Path, stdout: &[u8]) -> String {
     let summary = dir.join("summary.json");
     std::fs::write(&summary, stdout).unwrap();
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/interop/check_recording.py");
@@ -44,6 +45,7 @@ fn assert_reader_agrees(python: &Path, dir: &Path, stdout: &[u8]) {
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     );
+    String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
 fn sim_args<'a>(dir: &'a Path, sets: &'a [&'a str]) -> Vec<String> {
@@ -198,4 +200,91 @@ fn spawn_starts_the_viewer_and_the_flight_ends_normally() {
     );
     assert!(!stderr.contains("warning"), "the venv's viewer is the SDK's version: {stderr}");
     assert_reader_agrees(&python, dir.path(), &out.stdout);
+}
+
+/// The rewound flight's recording as a recorder that ignores the rewind would leave it
+/// (the abandoned branch and the final flight on the same entities after the rewind).
+struct KeepsBoth(descent::record::rerun::RerunRecorder);
+
+impl descent::sim::Observer for KeepsBoth {
+    fn sample(&mut self, sample: &descent::sim::Sample) {
+        self.0.sample(sample)
+    }
+    fn jet_edge(&mut self, edge: &descent::sim::JetEdge) {
+        self.0.jet_edge(edge)
+    }
+    fn firing(&mut self, firing: &descent::sim::Firing) {
+        self.0.firing(firing)
+    }
+    fn log(&mut self, entry: &descent::sim::LogEntry) {
+        self.0.log(entry)
+    }
+    fn command(&mut self, t_ns: i64, command: &descent::sim::Command) {
+        self.0.command(t_ns, command)
+    }
+}
+
+impl descent::record::Recorder for KeepsBoth {
+    fn finish(&mut self, summary: &descent::sim::Summary) -> std::io::Result<()> {
+        self.0.finish(summary)
+    }
+}
+
+/// A console rewind through the library: bakry2022 flown to 40 s with manual control from
+/// 30 s, back to 25 s, flown on with control off to 50 s, recorded to `run.rrd` (apart, or
+/// as `KeepsBoth` leaves it); `run.csv` is the final flight's (a straight flight of its
+/// commands) and the summary JSON the rewound flight's.
+fn rewound_flight(dir: &Path, apart: bool) -> Vec<u8> {
+    use descent::control::ControlMode;
+    use descent::integrate::ticks;
+    use descent::record::Recorder;
+    use descent::record::rerun::{RerunRecorder, RerunTarget};
+    use descent::session::{Flight, Interrupt};
+    use descent::sim::Command;
+    let scenario = descent::scenario::load("bakry2022", &[]).unwrap();
+    let target = RerunTarget { path: Some(dir.join("run.rrd")), connect_url: None, exclusive: false };
+    let recorder = RerunRecorder::start(&scenario, &target).unwrap();
+    let recorder: Box<dyn Recorder> = if apart { Box::new(recorder) } else { Box::new(KeepsBoth(recorder)) };
+    let never = Interrupt::never();
+    let mut flight = Flight::new(scenario.clone(), (), vec![recorder]);
+    flight.advance_to(ticks(30.0), &never).unwrap();
+    flight.apply(Command::SetControl(ControlMode::Manual)).unwrap();
+    flight.advance_to(ticks(40.0), &never).unwrap();
+    flight.rewind(ticks(25.0), ()).unwrap();
+    flight.apply(Command::SetControl(ControlMode::Off)).unwrap();
+    flight.advance_to(ticks(50.0), &never).unwrap();
+    let summary = flight.finish().summary;
+
+    let csv = descent::record::CsvRecorder::create(&dir.join("run.csv"), scenario.attitude.model).unwrap();
+    let mut straight = Flight::new(scenario, (), vec![Box::new(csv) as Box<dyn Recorder>]);
+    straight.advance_to(ticks(25.0), &never).unwrap();
+    straight.apply(Command::SetControl(ControlMode::Off)).unwrap();
+    straight.advance_to(ticks(50.0), &never).unwrap();
+    assert_eq!(straight.finish().summary, summary, "the straight flight is the final flight");
+    serde_json::to_vec(&summary).unwrap()
+}
+
+/// After a console rewind the reader sees the final flight on the flight's entities, bit
+/// for bit its CSV, and the abandoned branch apart under `/rewind/1` (check g); the same
+/// flight recorded without setting the branch apart fails the check.
+#[test]
+#[ignore = "needs the official Python reader (see the module docs)"]
+fn a_rewound_flight_reads_back_as_the_final_flight() {
+    let Some(python) = python() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let summary = rewound_flight(dir.path(), true);
+    let report = assert_reader_agrees(&python, dir.path(), &summary);
+    assert!(report.contains("1 abandoned branch(es) apart"), "check g saw no branch: {report}");
+
+    let both = tempfile::tempdir().unwrap();
+    let summary = rewound_flight(both.path(), false);
+    std::fs::write(both.path().join("summary.json"), &summary).unwrap();
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/interop/check_recording.py");
+    let out = Command::new(&python)
+        .arg(script)
+        .args(["run.rrd", "run.csv", "summary.json"].map(|f| both.path().join(f)))
+        .output()
+        .unwrap();
+    let report = String::from_utf8_lossy(&out.stdout);
+    assert!(!out.status.success() && report.contains("FAIL b/attitude/alpha_rad"), "{report}");
 }

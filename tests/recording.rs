@@ -1,7 +1,8 @@
 //! A recording read back with the Rerun SDK's own decoder: the entities, the timeline and
 //! exact values against the samples the simulation reported, the deploy criteria's limit
-//! lines, every operator command in the event log, and the layout (blueprint) showing every
-//! time series over the whole flight.
+//! lines, every operator command in the event log, the layout (blueprint) showing every
+//! time series over the whole flight, and a console rewind: the flight's entities hold the
+//! final flight, the abandoned branch is kept under `/rewind/<n>`.
 #![cfg(feature = "rerun")]
 
 use std::collections::BTreeMap;
@@ -10,7 +11,8 @@ use std::path::Path;
 use descent::control::{ControlMode, JetFault, JetId};
 use descent::integrate::ticks;
 use descent::record::rerun::{
-    ALPHA_LIMIT, MARKS, OMEGA_X_LIMIT, RerunRecorder, RerunTarget, STEP_TIMELINE, TIMELINE, jet_entity,
+    ALPHA_LIMIT, MARKS, OMEGA_X_LIMIT, REWIND_ROOT, REWINDS, RerunRecorder, RerunTarget, STEP_TIMELINE,
+    TIMELINE, jet_entity,
 };
 use descent::record::{MemoryRecorder, Recorder};
 use descent::scenario::{KeyPath, Override, load};
@@ -211,20 +213,7 @@ fn every_time_series_view_shows_the_whole_flight() {
     let views = time_series_views(&chunks);
     // Trajectory 5, attitude 2, jets 1, validity 4, control 4.
     assert_eq!(views.len(), 16, "{views:?}");
-    let everything = TimeRange(rerun::datatypes::TimeRange::EVERYTHING);
-    for view in views.keys() {
-        let axis: Vec<TimeRange> =
-            values_at(&chunks, &format!("{view}/TimeAxis"), TimeAxis::descriptor_view_range().component);
-        assert_eq!(axis, [everything], "{view}: the time axis");
-        let ranges: Vec<VisibleTimeRange> = values_at(
-            &chunks,
-            &format!("{view}/VisibleTimeRanges"),
-            VisibleTimeRanges::descriptor_ranges().component,
-        );
-        let timelines: Vec<String> = ranges.iter().map(|r| r.0.timeline.to_string()).collect();
-        assert_eq!(timelines, [TIMELINE, STEP_TIMELINE], "{view}: the visible time ranges");
-        assert!(ranges.iter().all(|r| TimeRange(r.0.range) == everything), "{view}: {ranges:?}");
-    }
+    assert_whole_flight(&chunks, &views);
     for limit in [ALPHA_LIMIT, OMEGA_X_LIMIT] {
         let holding: Vec<&String> = views
             .iter()
@@ -232,6 +221,25 @@ fn every_time_series_view_shows_the_whole_flight() {
             .map(|(v, _)| v)
             .collect();
         assert_eq!(holding.len(), 1, "{limit} is in one view: {views:?}");
+    }
+}
+
+/// Each of `views` has a time axis over the whole recording and queries all of it, on both
+/// timelines.
+fn assert_whole_flight(chunks: &[Chunk], views: &BTreeMap<String, Vec<String>>) {
+    let everything = TimeRange(rerun::datatypes::TimeRange::EVERYTHING);
+    for view in views.keys() {
+        let axis: Vec<TimeRange> =
+            values_at(chunks, &format!("{view}/TimeAxis"), TimeAxis::descriptor_view_range().component);
+        assert_eq!(axis, [everything], "{view}: the time axis");
+        let ranges: Vec<VisibleTimeRange> = values_at(
+            chunks,
+            &format!("{view}/VisibleTimeRanges"),
+            VisibleTimeRanges::descriptor_ranges().component,
+        );
+        let timelines: Vec<String> = ranges.iter().map(|r| r.0.timeline.to_string()).collect();
+        assert_eq!(timelines, [TIMELINE, STEP_TIMELINE], "{view}: the visible time ranges");
+        assert!(ranges.iter().all(|r| TimeRange(r.0.range) == everything), "{view}: {ranges:?}");
     }
 }
 
@@ -321,4 +329,155 @@ fn every_operator_command_is_in_the_event_log_at_its_time() {
     let marks = &logs[MARKS];
     assert_eq!(marks.len(), 1, "{marks:?}");
     assert!(marks[0].0 >= ticks(5.0) && marks[0].1.ends_with("mark: entry interface"), "{marks:?}");
+}
+
+/// One command of a flight: at which time (s) the operator gives it.
+type Script = [(f64, Command)];
+
+/// A flight through `session::Flight` recording to `path` (and to memory): `script`'s
+/// commands, then on to `until_s`. Returns the flight (not finished) and the memory.
+fn fly_script(path: &Path, script: &Script, until_s: f64) -> descent::session::Flight {
+    let scenario = load("bakry2022", &[]).unwrap();
+    let target = RerunTarget { path: Some(path.to_path_buf()), connect_url: None, exclusive: false };
+    let recorder: Box<dyn Recorder> = Box::new(RerunRecorder::start(&scenario, &target).unwrap());
+    let mut flight = descent::session::Flight::new(scenario, (), vec![recorder]);
+    fly_on(&mut flight, script, until_s);
+    flight
+}
+
+fn fly_on(flight: &mut descent::session::Flight, script: &Script, until_s: f64) {
+    let never = descent::session::Interrupt::never();
+    for (at_s, command) in script {
+        flight.advance_to(ticks(*at_s), &never).unwrap();
+        flight.apply(command.clone()).unwrap();
+    }
+    flight.advance_to(ticks(until_s), &never).unwrap();
+}
+
+fn mark(note: &str) -> Command {
+    Command::Mark { note: note.into() }
+}
+
+/// A console rewind: flown to 40 s (manual control from 30 s, a mark at 32 s), back to
+/// 25 s, flown on with another command (control off) to 50 s. The recording's own entities
+/// hold exactly the final flight — bit for bit the recording of a straight flight of the
+/// final commands — and `/rewind/1/…` holds what was abandoned after 25 s (its series, jet
+/// edges, firings, log lines and mark), with the rewind in the event log at 25 s and the
+/// layout keeping the branch out of the flight's views.
+#[test]
+fn a_rewound_flight_keeps_the_final_flight_and_sets_the_abandoned_branch_apart() {
+    let dir = tempfile::tempdir().unwrap();
+    let (rewound, straight, abandoned) =
+        (dir.path().join("rewound.rrd"), dir.path().join("straight.rrd"), dir.path().join("abandoned.rrd"));
+    let before = [(20.0, mark("before"))];
+    let dropped = [(30.0, Command::SetControl(ControlMode::Manual)), (32.0, mark("abandoned"))];
+    let after = [(25.0, Command::SetControl(ControlMode::Off))];
+
+    let mut flight = fly_script(&rewound, &before, 20.0);
+    fly_on(&mut flight, &dropped, 40.0);
+    let back = flight.rewind(ticks(25.0), ()).unwrap();
+    assert_eq!((back.number, back.to_ns), (1, ticks(25.0)));
+    // Back at 25 s: the final command is given where the flight stands.
+    fly_on(&mut flight, &after, 50.0);
+    let flown = flight.finish();
+    assert!(flown.output_error.is_none(), "{:?}", flown.output_error);
+
+    let final_script: Vec<(f64, Command)> = before.iter().chain(&after).cloned().collect();
+    let mut reference = fly_script(&straight, &final_script, 50.0);
+    let reference_summary = reference.finish().summary;
+    assert_eq!(flown.summary, reference_summary, "the rewound flight is the straight flight");
+    let abandoned_script: Vec<(f64, Command)> = before.iter().chain(&dropped).cloned().collect();
+    fly_script(&abandoned, &abandoned_script, 40.0).finish();
+
+    let (rows, _) = read_scalars(&rewound);
+    let (reference_rows, _) = read_scalars(&straight);
+    let (abandoned_rows, _) = read_scalars(&abandoned);
+    let after_25 = |series: &[(i64, Vec<f64>)]| -> Vec<(i64, Vec<f64>)> {
+        series.iter().filter(|(t, _)| *t > ticks(25.0)).cloned().collect()
+    };
+
+    // (a) The flight's α: strictly increasing times, the straight flight's rows exactly.
+    let alpha = &rows["/attitude/alpha_rad"];
+    assert!(alpha.windows(2).all(|w| w[0].0 < w[1].0), "α's times go back: two flights on one path");
+    assert_eq!(alpha.last().map(|(t, _)| *t), Some(ticks(50.0)));
+    // Every series of the flight, jets and limit lines included, not only α.
+    let flight_rows: Rows = rows
+        .iter()
+        .filter(|(e, _)| !e.starts_with(REWIND_ROOT))
+        .map(|(e, r)| (e.clone(), r.clone()))
+        .collect();
+    assert_eq!(flight_rows.len(), reference_rows.len(), "the same entities");
+    for (entity, expected) in &reference_rows {
+        let got = &flight_rows[entity];
+        assert_eq!(got.len(), expected.len(), "{entity}: rows");
+        for (g, e) in got.iter().zip(expected) {
+            let bits = |row: &(i64, Vec<f64>)| (row.0, row.1.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+            assert_eq!(bits(g), bits(e), "{entity}: bit for bit");
+        }
+    }
+
+    // (b) The branch: every series the abandoned flight had after 25 s, under /rewind/1.
+    for (entity, series) in &abandoned_rows {
+        let later = after_25(series);
+        if entity.starts_with("/criteria") || later.is_empty() {
+            continue;
+        }
+        let branch = rows.get(&format!("{REWIND_ROOT}/1{entity}")).cloned().unwrap_or_default();
+        assert_eq!(branch, later, "{entity} after 25 s is kept under /rewind/1");
+    }
+    assert!(
+        after_25(&abandoned_rows["/attitude/alpha_rad"]) != after_25(&reference_rows["/attitude/alpha_rad"]),
+        "the two commands fly differently (else this test proves nothing)"
+    );
+    assert!(!rows.keys().any(|e| e.starts_with("/rewind/2")));
+
+    // (c) The event log: the rewind at 25 s; the abandoned command and mark under the branch.
+    let logs = read_text_logs(&rewound);
+    let rewinds = &logs[REWINDS];
+    assert_eq!(rewinds.len(), 1, "{rewinds:?}");
+    assert_eq!(rewinds[0].0, ticks(25.0));
+    assert!(
+        rewinds[0].1.starts_with("rewind 1: back from 40.00 s to 25.00 s")
+            && rewinds[0].1.contains("/rewind/1")
+    );
+    let logged =
+        |entity: &str, text: &str| logs.get(entity).is_some_and(|l| l.iter().any(|(_, t)| t.contains(text)));
+    assert!(logged("/rewind/1/log", "operator: control manual"), "{logs:?}");
+    assert!(!logged("/log", "control manual"), "the abandoned command is not in the flight's log");
+    assert!(logged("/rewind/1/events/marks", "mark: abandoned") && !logged(MARKS, "abandoned"));
+    assert!(logged(MARKS, "mark: before"));
+    assert!(logged("/log", "operator: control off"), "{:?}", logs["/log"]);
+
+    // The layout: the flight's views query no branch; the rewinds' views set it beside the flight.
+    let chunks = blueprint_chunks(&rewound);
+    let views = time_series_views(&chunks);
+    assert_whole_flight(&chunks, &views);
+    let with_branch: Vec<&Vec<String>> =
+        views.values().filter(|q| q.iter().any(|q| q.contains(REWIND_ROOT))).collect();
+    assert_eq!(with_branch.len(), 2, "α and ω_x across rewinds: {views:?}");
+    for queries in with_branch {
+        assert!(
+            queries.iter().any(|q| q == "+ /attitude/alpha_rad" || q == "+ /attitude/omega_x_rad_s"),
+            "{queries:?}"
+        );
+    }
+    assert_eq!(views.len(), 18, "the 16 views of the flight and the two of the rewinds");
+}
+
+/// A rewind that cannot write the recording again (here its folder has become a file) is a
+/// recorder error, which stops the flight as failed, as a full disk does.
+#[test]
+fn a_rewind_that_cannot_rewrite_the_recording_fails_the_flight() {
+    let dir = tempfile::tempdir().unwrap();
+    let folder = dir.path().join("out");
+    let mut flight = fly_script(&folder.join("run.rrd"), &[], 10.0);
+    std::fs::remove_dir_all(&folder).unwrap();
+    std::fs::write(&folder, "not a folder").unwrap();
+    flight.rewind(ticks(5.0), ()).unwrap();
+    fly_on(&mut flight, &[], 8.0);
+    let finished = flight.finish();
+    assert_eq!(finished.summary.end_reason, descent::sim::RunEnd::Failed);
+    let error = finished.summary.error.unwrap_or_default();
+    assert!(error.contains(&folder.display().to_string()) && error.contains("File exists"), "{error}");
+    assert!(flight.sim().time_s() < 5.1, "stopped where the error was seen: {}", flight.sim().time_s());
 }

@@ -1,17 +1,32 @@
 //! Recorders: observers that keep what a run reports — CSV time series, an in-memory
-//! copy for tests, and (feature `rerun`) a Rerun recording. Each is told when the run is
-//! over so it can flush; a recorder's I/O error is reported once, at the end.
+//! copy for tests, and (feature `rerun`) a Rerun recording. Each is told when the console
+//! rewinds (the Rerun recording keeps the abandoned branch apart) and when the run is over
+//! so it can flush; a recorder's I/O error is reported once, at the end.
 
 #[cfg(feature = "rerun")]
 pub mod blueprint;
+#[cfg(feature = "rerun")]
+pub mod columns;
 pub mod csv;
+#[cfg(feature = "rerun")]
+pub mod entities;
 pub mod fields;
+#[cfg(feature = "rerun")]
+pub mod layout;
 pub mod memory;
 #[cfg(feature = "rerun")]
 pub mod rerun;
 #[cfg(feature = "rerun")]
+pub mod rewrite;
+#[cfg(feature = "rerun")]
 pub mod rrd_file;
+#[cfg(feature = "rerun")]
+pub mod statics;
+#[cfg(feature = "rerun")]
+pub mod streams;
 pub mod table;
+#[cfg(feature = "rerun")]
+pub mod track;
 #[cfg(feature = "rerun")]
 pub mod viewer;
 

@@ -24,7 +24,9 @@ pub struct SinkError(pub String);
 pub struct SinkHealth(Arc<Mutex<Option<String>>>);
 
 impl SinkHealth {
-    fn fail(&self, message: String) {
+    /// Keeps `message` unless the sink has failed already (also a failure around the sink:
+    /// a rewritten file that cannot be renamed into place).
+    pub fn fail(&self, message: String) {
         let mut error = self.0.lock().unwrap_or_else(PoisonError::into_inner);
         error.get_or_insert(message);
     }

@@ -16,7 +16,12 @@ What is checked (the recording is read with the official dataframe reader, as a 
   d. firings logged per jet + stuck-on events = the summary's pulse count;
   e. /scenario and /summary are static TextDocuments with text;
   f. the deploy criteria's limit lines have a row at every CSV time holding the summary's
-     limit (one line for alpha, two at +/- for omega_x).
+     limit (one line for alpha, two at +/- for omega_x);
+  g. after a console rewind, the abandoned branches are apart: every entity under
+     `/rewind/<n>/` mirrors one of the flight's, and `/events/rewinds` has a line naming each
+     branch. Checks b to f read the flight's own entities by their exact paths (a path
+     without `/**` matches that entity only), so a branch's rows are never taken for the
+     flight's: the CSV and summary to check against are the final flight's.
 
 How the reader treats rows at equal times (measured on rerun-sdk 0.36.3; the edge-order case
 of make_fake_recording.py depends on it): the dataframe gives ONE row per distinct index
@@ -32,6 +37,7 @@ import bisect
 import csv
 import json
 import math
+import re
 import struct
 import sys
 from dataclasses import dataclass, field
@@ -94,6 +100,10 @@ LIMIT_SERIES = [
 ]
 STATIC_DOCUMENTS = ["/scenario", "/summary"]
 TEXT_LOG = "/log"
+MARKS = "/events/marks"
+# Abandoned branch n of a console rewind is under /rewind/<n>/, its rewind a line here.
+REWIND_ROOT = "/rewind"
+REWINDS = "/events/rewinds"
 
 MAX_SHOWN = 10  # differences printed per check; the count of the rest is given
 
@@ -392,6 +402,37 @@ def check_documents(store: ChunkStore, report: Report) -> None:
             report.fail(check, "static TextDocument has no text")
 
 
+def branches(present: set[str]) -> dict[int, set[str]]:
+    """The abandoned branches: number -> the sub-paths of its entities (`/attitude/alpha_rad`)."""
+    found: dict[int, set[str]] = {}
+    for path in present:
+        parts = path.split("/")  # "", "rewind", n, rest...
+        if len(parts) > 3 and "/".join(parts[:2]) == REWIND_ROOT and parts[2].isdigit():
+            found.setdefault(int(parts[2]), set()).add("/" + "/".join(parts[3:]))
+    return found
+
+
+def check_branches(store: ChunkStore, report: Report) -> None:
+    """g. Each branch mirrors the flight's entities; each has its rewind in the event log."""
+    present = set(store.schema().entity_paths())
+    found = branches(present)
+    if not found:
+        return
+    # A branch's log and marks need no counterpart: the final flight may have logged none.
+    text_logs = {entity(TEXT_LOG), entity(MARKS)}
+    for number, paths in sorted(found.items()):
+        for path in sorted(paths):
+            if path not in present and path not in text_logs:
+                report.fail("g/branches", f"{REWIND_ROOT}/{number}{path} mirrors no entity of the flight")
+    table = store.reader(index=TIMELINE, contents=[entity(REWINDS)]).to_arrow_table()
+    column = f"{entity(REWINDS)}:TextLog:text"
+    lines = [t for row in table[column].to_pylist() if row for t in row] if column in table.column_names else []
+    for number in sorted(found):
+        name = f"{REWIND_ROOT}/{number}"
+        if not any(re.search(rf"{re.escape(name)}(?!\d)", line) for line in lines):
+            report.fail("g/rewinds", f"no line of {REWINDS} names {name}: {lines}")
+
+
 # ----- main -----
 
 
@@ -417,12 +458,15 @@ def main(argv: list[str]) -> int:
         check_limits(store, data, summary, report)
     check_firings(store, jets, summary, report)
     check_documents(store, report)
+    check_branches(store, report)
 
     if report.failures:
         report.print()
         return 1
+    rewound = len(branches(set(store.schema().entity_paths())))
     print(f"OK: {rrd_path}: {len(data.times)} samples, {len(COMPARED_SERIES)} series bit-exact, "
-          f"jets ({', '.join(jets.values())}) consistent, pulse counts, limit lines and static documents match")
+          f"jets ({', '.join(jets.values())}) consistent, pulse counts, limit lines and static documents match"
+          + (f", {rewound} abandoned branch(es) apart" if rewound else ""))
     return 0
 
 
