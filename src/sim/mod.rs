@@ -491,20 +491,40 @@ impl Sim {
     }
 
     /// Everything due at the current tick, in the order of docs/model.md section 7: pulses that
-    /// end, scheduled events, then the law is sampled, then jets start.
+    /// end, scheduled events, the environment refreshed if an event applied, then the law is
+    /// sampled, then jets start.
     fn process_instant<O: Observer + ?Sized>(&mut self, observer: &mut O) {
         self.jets.expire_pulses(self.t_ns);
+        // Decided before the events: a `set` of `control.period_s` moves the next period start
+        // past now, but the sample due now is still taken (with the new period).
+        let period_due = self.t_ns >= self.next_period_ns;
+        let mut applied = false;
         while let Some(event) = self.scenario.events.get(self.next_event).filter(|e| e.at_ns <= self.t_ns) {
             let action = event.action.clone();
             self.next_event += 1;
             self.apply_event(&action, observer);
+            applied = true;
         }
-        if self.physics.thrusters.mode == ThrusterMode::Pulse && self.t_ns >= self.next_period_ns {
+        if applied {
+            // A `set` may have changed what the environment is made of (an inertia, an
+            // aerodynamic coefficient): the law must not read the one from before it.
+            self.env = self.environment_now();
+        }
+        let period_due = period_due || self.t_ns >= self.next_period_ns;
+        if self.physics.thrusters.mode == ThrusterMode::Pulse && period_due {
+            let period_ns = self.scenario.control.period_ns;
+            self.next_period_ns = crate::integrate::next_grid_point(self.t_ns, period_ns);
             if self.physics.law_in_command().is_some() {
                 self.sample_law_and_fire(observer);
             }
-            let period_ns = self.scenario.control.period_ns;
-            self.next_period_ns = crate::integrate::next_grid_point(self.t_ns, period_ns);
+        }
+    }
+
+    /// The environment at the current state with the model now in force.
+    fn environment_now(&self) -> Environment {
+        match &self.rigid {
+            Some(rigid) => crate::model::RigidBody::environment(&self.physics.model, &rigid.x),
+            None => self.physics.model.environment(&self.x),
         }
     }
 
@@ -545,8 +565,12 @@ impl Sim {
         next.max(self.t_ns + 1)
     }
 
-    /// Pulse mode, at a period start: the law's demand, modulated per channel.
+    /// Pulse mode, at a period start (the next one already set): the law's demand, modulated
+    /// per channel over the period that starts now.
     fn sample_law_and_fire<O: Observer + ?Sized>(&mut self, observer: &mut O) {
+        // T_c, except for the first period after a new `control.period_s` that starts off its
+        // own grid: it ends at the grid's next point, and no pulse may outlast it.
+        let period_ns = self.next_period_ns - self.t_ns;
         self.physics.sample_law(&self.x, &self.env);
         self.commanded = self.physics.demand(&self.x, &self.env);
         if let Some(rigid) = &self.rigid {
@@ -562,7 +586,7 @@ impl Sim {
             };
             let plan = self.pulse[channel.index()].plan(
                 self.commanded.get(channel),
-                self.scenario.control.period_ns,
+                period_ns,
                 thrusters.pair(channel).authority_n_m(),
                 thrusters.min_on_ns,
                 availability,
@@ -954,5 +978,7 @@ fn step_to_end<S: OdeState, D: Dynamics<S>>(
     Ok(end)
 }
 
+#[cfg(test)]
+mod boundary_tests;
 #[cfg(test)]
 mod tests;
