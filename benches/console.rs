@@ -37,6 +37,7 @@ fn frame_benchmarks(c: &mut Criterion) {
                     recording: "recordings/bench.rrd",
                     pace: Pace { warp: "x1".into(), behind: false, margin: Some(400.0) },
                     theme: Theme { color: true },
+                    debrief: None,
                 };
                 terminal.draw(|frame| view::draw(frame, black_box(&screen))).unwrap();
             })

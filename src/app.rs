@@ -6,8 +6,8 @@ use std::io::IsTerminal;
 
 use crate::cli::{Cli, Command, RunArgs};
 use crate::run::{campaign, check, compare, compare_models, headless, report, summarize, sweep};
-use crate::session::options::{CampaignOptions, OutputOptions, SweepOptions};
-use crate::session::{Failure, Outcome, campaign_case, load_journal, load_scenario, print, say};
+use crate::session::options::{CampaignOptions, ConsoleOptions, OutputOptions, SweepOptions};
+use crate::session::{Failure, Outcome, Tell, campaign_case, load_journal, load_scenario, print, say};
 
 /// Runs the command line; the outcome or the failure carries the exit code.
 pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
@@ -17,7 +17,8 @@ pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
         Some(Command::Sim(args)) => {
             let mut scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
             if let Some(index) = args.run_index {
-                scenario = campaign_case(&scenario, args.seed, index, args.output.quiet)?;
+                let tell = if args.output.quiet { Tell::Nothing } else { Tell::Everything };
+                scenario = campaign_case(&scenario, args.seed, index, tell)?;
             }
             headless::run(scenario, &OutputOptions::from(&args.output))
         }
@@ -57,7 +58,7 @@ pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
 }
 
 /// `descent` / `descent run`: the console, or the same flight headless when stdout is not a
-/// terminal.
+/// terminal (then what `descent sim` with the same flags prints).
 fn console(args: &RunArgs) -> Result<Outcome, Failure> {
     let output = OutputOptions::from(&args.output);
     let (scenario, replayer) = match &args.replay {
@@ -67,9 +68,24 @@ fn console(args: &RunArgs) -> Result<Outcome, Failure> {
         }
         None => {
             let name = args.scenario.as_deref().unwrap_or(crate::scenario::builtin::DEFAULT);
-            (load_scenario(name, &args.set)?, None)
+            let mut scenario = load_scenario(name, &args.set)?;
+            if let Some(index) = args.run_index {
+                let tell = match (args.output.quiet, args.drill) {
+                    (true, _) => Tell::Nothing,
+                    (false, true) => Tell::HidingFaults,
+                    (false, false) => Tell::Everything,
+                };
+                scenario = campaign_case(&scenario, args.seed, index, tell)?;
+            }
+            (scenario, None)
         }
     };
+    if args.drill && scenario.case.is_none() && !scenario.has_jet_faults() {
+        return Err(Failure::setup(anyhow::anyhow!(
+            "--drill hides jet faults, and `{}` schedules none: fly a campaign case (--seed S --run-index K) or a scenario with jet-fault events",
+            scenario.name
+        )));
+    }
     if !std::io::stdout().is_terminal() {
         say("stdout is not a terminal, so the console cannot open; running headless instead");
         return match replayer {
@@ -77,5 +93,5 @@ fn console(args: &RunArgs) -> Result<Outcome, Failure> {
             None => headless::run(scenario, &output),
         };
     }
-    crate::tui::run(scenario, replayer, &output)
+    crate::tui::run(scenario, replayer, &output, ConsoleOptions::from(args))
 }

@@ -6,7 +6,9 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 
 use crate::session::EXIT_CODES;
-use crate::session::options::{CampaignOptions, OutputOptions, Range, RecordOptions, Shard, SweepOptions};
+use crate::session::options::{
+    CampaignOptions, ConsoleOptions, OutputOptions, Range, RecordOptions, Shard, SweepOptions,
+};
 
 #[derive(Debug, Parser)]
 #[command(
@@ -26,7 +28,7 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Fly a scenario in the interactive console (headless when stdout is not a terminal)
-    #[command(after_help = EXIT_CODES)]
+    #[command(after_help = format!("{RUN_HELP}\n\n{EXIT_CODES}"))]
     Run(RunArgs),
     /// Run a scenario headless as fast as possible and print its summary
     #[command(after_help = EXIT_CODES)]
@@ -193,10 +195,28 @@ pub struct RunArgs {
     /// Play a journal back in the console (the operator can take over with `t`)
     #[arg(long, value_name = "JOURNAL")]
     pub replay: Option<PathBuf>,
+    /// Fly run K of a campaign (`descent mc`) with its drawn values and jet faults
+    #[arg(long, value_name = "K", conflicts_with = "replay")]
+    pub run_index: Option<u64>,
+    /// The campaign's master seed, with --run-index
+    #[arg(long, value_name = "S", default_value_t = 0, requires = "run_index")]
+    pub seed: u64,
+    /// A drill: the scheduled jet faults stay hidden until they happen, and the flight ends with a debrief against the law alone (needs --run-index or a scenario with jet-fault events)
+    #[arg(long)]
+    pub drill: bool,
     /// Output flags (used as `descent sim` uses them; the CSV/JSON ones when there is no terminal)
     #[command(flatten)]
     pub output: OutputArgs,
 }
+
+/// `descent run --help`: how its flags go together (the exit codes follow).
+pub const RUN_HELP: &str = "\
+Without a terminal on stdout the same flight runs headless and prints what `descent sim` with the
+same flags prints. `--seed S --run-index K` flies the case `descent mc --seed S` flew as run K (the
+command `descent mc` prints for its worst runs); its journal replays it. `--drill` hides the scheduled
+jet faults (in the console's log of scheduled events and in the recorded scenario) until they
+happen; after a drill, or any console flight of a campaign case, a debrief compares the flight
+with the same case flown by the law alone.";
 
 #[derive(Debug, Args)]
 pub struct ReplayArgs {
@@ -242,6 +262,12 @@ impl From<&OutputArgs> for OutputOptions {
             quiet: args.quiet,
             recording: RecordOptions::from(&args.recording),
         }
+    }
+}
+
+impl From<&RunArgs> for ConsoleOptions {
+    fn from(args: &RunArgs) -> Self {
+        Self { drill: args.drill }
     }
 }
 

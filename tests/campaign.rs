@@ -98,6 +98,9 @@ fn the_summary_reports_a_pass_rate_with_its_interval_and_the_worst_runs() {
     // The reproduce command carries the campaign's --set overrides, so it flies the same run.
     let reproduce = format!("descent sim bakry2022-dispersed --set {} --seed 3 --run-index", SHORT[1]);
     assert!(text.contains(&reproduce), "{text}");
+    // And each worst run with the command that flies it in the console.
+    let console = format!("descent run bakry2022-dispersed --set {} --seed 3 --run-index", SHORT[1]);
+    assert_eq!(text.matches(&console).count(), 5, "{text}");
     // Time-limited flights never reach the parachute: nobody passes.
     assert!(text.contains("pass rate 0.0 % (0 of 6)"), "{text}");
     descent(dir.path())

@@ -638,3 +638,108 @@ fn a_rigid_body_csv_adds_the_body_rates_after_every_other_column() {
     let first: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
     assert_eq!(first[first.len() - 3], "0.24", "the entry roll rate is the body roll rate");
 }
+
+/// `descent run` of a campaign case without a terminal: the same summary as `descent sim`.
+fn run_and_sim(extra: &[&str]) -> (std::process::Output, std::process::Output) {
+    let case = ["bakry2022-dispersed", "--seed", "3", "--run-index", "5", "--no-record"];
+    let short = ["--set", "end.max_time_s=40"];
+    let run = descent().arg("run").args(case).args(short).args(extra).output().unwrap();
+    let sim = descent().arg("sim").args(case).args(short).args(extra).output().unwrap();
+    (run, sim)
+}
+
+#[test]
+fn run_of_a_campaign_case_without_a_terminal_prints_what_sim_prints() {
+    for extra in [&[][..], &["--json"][..]] {
+        let (run, sim) = run_and_sim(extra);
+        assert_eq!(run.status.code(), sim.status.code(), "{extra:?}");
+        assert!(!sim.stdout.is_empty());
+        assert_eq!(String::from_utf8_lossy(&run.stdout), String::from_utf8_lossy(&sim.stdout), "{extra:?}");
+        // The drawn values are told as `sim` tells them.
+        let (run_err, sim_err) = (String::from_utf8_lossy(&run.stderr), String::from_utf8_lossy(&sim.stderr));
+        let drawn = sim_err.lines().find(|l| l.contains("run 5 of seed 3")).unwrap();
+        assert!(run_err.contains(drawn), "{run_err}");
+        assert!(run_err.contains("running headless instead"), "{run_err}");
+    }
+}
+
+#[test]
+fn run_index_is_refused_with_replay_and_seed_needs_run_index() {
+    descent().args(["run", "--seed", "3"]).assert().code(2);
+    descent().args(["run", "--run-index", "1", "--replay", "x.journal.toml"]).assert().code(2);
+}
+
+#[test]
+fn a_drill_needs_faults_to_hide() {
+    descent()
+        .args(["run", "bakry2022", "--drill", "--no-record"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--drill hides jet faults"));
+    // A drill of a campaign case keeps its draw's faults from the user, even headless.
+    let out = descent()
+        .args(["run", "bakry2022-dispersed", "--seed", "3", "--run-index", "52", "--drill", "--no-record"])
+        .args(["--set", "end.max_time_s=1"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("hidden until they happen"), "{stderr}");
+    assert!(!stderr.contains("transverse+") && !stderr.contains("48.7"), "{stderr}");
+}
+
+#[test]
+fn a_campaign_cases_journal_replays_bit_for_bit_headless_and_in_run() {
+    use descent::control::{ControlMode, JetId};
+    use descent::session::{Flight, Interrupt, Tell, campaign_case};
+    use descent::sim::Command as SimCommand;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("case.journal.toml");
+    let base = descent::scenario::load(
+        "bakry2022-dispersed",
+        &[descent::scenario::Override::parse("end.max_time_s=60").unwrap()],
+    )
+    .unwrap();
+    let case = campaign_case(&base, 3, 52, Tell::Nothing).unwrap();
+    let never = Interrupt::never();
+    let mut flight = Flight::new(case, (), Vec::new()).journaled(path.clone(), String::new());
+    flight.advance_to(descent::integrate::ticks(7.0) + 99, &never).unwrap();
+    flight.apply(SimCommand::SetControl(ControlMode::Manual)).unwrap();
+    flight.apply(SimCommand::Fire { jet: JetId::TransverseMinus, duration_ns: 40_000_000 }).unwrap();
+    flight.apply(SimCommand::SetControl(ControlMode::BELLMAN)).unwrap();
+    flight.run_to_end(&never).unwrap();
+    flight.finish();
+    for command in [&["replay"][..], &["run", "--replay"][..]] {
+        descent()
+            .args(command)
+            .arg(arg(&path))
+            .arg("--no-record")
+            .assert()
+            .code(predicate::in_iter([0, 1]))
+            .stderr(predicate::str::contains("the replay matches the journal's flight bit for bit"));
+    }
+}
+
+#[test]
+fn mc_prints_the_console_command_of_its_worst_runs() {
+    let out = descent()
+        .args(["mc", "bakry2022-dispersed", "--runs", "3", "--seed", "3", "--set", "end.max_time_s=5"])
+        .assert()
+        .success();
+    let text = String::from_utf8_lossy(&out.get_output().stdout).into_owned();
+    for k in 0..3 {
+        let command =
+            format!("descent run bakry2022-dispersed --set end.max_time_s=5 --seed 3 --run-index {k}");
+        assert!(text.contains(&command), "{command} in\n{text}");
+    }
+}
+
+#[test]
+fn run_help_documents_the_campaign_case_and_drill_flags() {
+    descent().args(["run", "--help"]).assert().success().stdout(
+        predicate::str::contains("--run-index")
+            .and(predicate::str::contains("--seed"))
+            .and(predicate::str::contains("--drill"))
+            .and(predicate::str::contains("debrief"))
+            .and(predicate::str::contains("Exit codes:")),
+    );
+}

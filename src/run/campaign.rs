@@ -99,6 +99,7 @@ fn run_one(base: &Scenario, dispersions: &Dispersions, seed: u64, index: u64) ->
         Err(error) => {
             let draw = dispersions.draw(seed, index).unwrap_or(Draw {
                 run_index: index,
+                master_seed: seed,
                 seed: crate::scenario::dispersion::run_seed(seed, index),
                 values: Vec::new(),
                 failures: Vec::new(),

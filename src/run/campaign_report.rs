@@ -1,6 +1,6 @@
 //! The summary of a campaign from its per-run rows: the pass rate with its 95 % Wilson
-//! interval, the end reasons, percentiles, the worst runs and the command that flies the
-//! worst alone. `descent mc` (from the runs it flew) and `descent summarize` (from CSVs)
+//! interval, the end reasons, percentiles, the worst runs each with the command that flies
+//! it in the console, and the command that flies the worst alone headless. `descent mc` (from the runs it flew) and `descent summarize` (from CSVs)
 //! print it through the same functions, so their lines are the same.
 
 use std::collections::BTreeMap;
@@ -174,11 +174,18 @@ pub fn body(id: &CampaignId, rows: &[RunRow]) -> String {
         };
         let failures = failures_text(&r.failures);
         let _ = writeln!(out, "    run {:>6} (run seed {:#018x}): {what}{failures}", r.run_index, r.run_seed);
+        let _ = writeln!(out, "      fly it in the console: {}", console_command(id, r.run_index));
     }
     if let Some(first) = worst.first() {
         let _ = writeln!(out, "  reproduce a run alone: {}", reproduce_command(id, first.run_index));
     }
     out
+}
+
+/// `descent run ARG --seed S --run-index K`: the same case in the console, drawn values and
+/// jet faults included (add `--drill` to keep the faults hidden until they happen).
+pub fn console_command(id: &CampaignId, run_index: u64) -> String {
+    format!("descent run {} --seed {} --run-index {run_index}", id.argument, id.seed)
 }
 
 /// `descent sim ARG --seed S --run-index K`.
@@ -218,6 +225,7 @@ pub fn json(id: &CampaignId, rows: &[RunRow], missing: &[u64]) -> serde_json::Va
                 "error": r.outcome.as_ref().err(),
                 "failures": failures,
                 "reproduce": reproduce_command(id, r.run_index),
+                "console": console_command(id, r.run_index),
             })
         })
         .collect();

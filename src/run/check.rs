@@ -6,7 +6,7 @@ use std::fmt::Write;
 use crate::analysis;
 use crate::control::{ControlMode, LawKind};
 use crate::integrate::{Method, seconds};
-use crate::scenario::{EventAction, Scenario};
+use crate::scenario::{Faults, Scenario};
 use crate::sim::NO_GAINS;
 
 pub fn describe(s: &Scenario) -> String {
@@ -121,16 +121,8 @@ pub fn describe(s: &Scenario) -> String {
     }
     if !s.events.is_empty() {
         let _ = writeln!(out, "events:");
-        for e in s.events.iter() {
-            let what = match &e.action {
-                EventAction::FailOff(j) => format!("{j} fails off"),
-                EventAction::StuckOn(j) => format!("{j} sticks on"),
-                EventAction::Restore(j) => format!("{j} restored"),
-                EventAction::ControlOff => "control off".to_string(),
-                EventAction::ControlOn => "control on".to_string(),
-                EventAction::Set { key, value } => format!("set {key} = {value}"),
-            };
-            let _ = writeln!(out, "  t = {:>8.3} s  {what}", seconds(e.at_ns));
+        for line in s.event_lines(Faults::Shown) {
+            let _ = writeln!(out, "  {line}");
         }
     }
     out

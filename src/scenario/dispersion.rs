@@ -45,9 +45,24 @@ pub struct Dispersions {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Draw {
     pub run_index: u64,
+    /// The campaign's master seed the run was drawn from.
+    pub master_seed: u64,
+    /// The run's own seed, `run_seed(master_seed, run_index)`.
     pub seed: u64,
     pub values: Vec<(String, f64)>,
     pub failures: Vec<(JetId, crate::control::JetFault, f64)>,
+}
+
+/// Which run of which campaign a scenario is. Its drawn values and jet faults follow from
+/// these and the base scenario only: they are not in the scenario's text, and its faults are
+/// not among its overrides, so whatever must fly the case again draws it again.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CampaignCase {
+    /// The campaign's master seed.
+    pub seed: u64,
+    pub run_index: u64,
+    /// How many of the scenario's overrides are the base's own (the draw's come after).
+    pub base_overrides: usize,
 }
 
 /// SplitMix64: a well-mixed 64-bit function, used to derive run seeds.
@@ -150,13 +165,13 @@ impl Dispersions {
                 failures.push((*jet, crate::control::JetFault::StuckOn, at_s));
             }
         }
-        Ok(Draw { run_index, seed, values, failures })
+        Ok(Draw { run_index, master_seed: master, seed, values, failures })
     }
 }
 
 impl Draw {
-    /// The scenario of this run: the base with the drawn values set and the jet failures
-    /// added as events.
+    /// The scenario of this run: the base with the drawn values set, the jet failures added
+    /// as events, and the case it is.
     pub fn apply(&self, base: &Scenario) -> Result<Scenario, ScenarioError> {
         let overrides: Vec<Override> = self
             .values
@@ -183,6 +198,11 @@ impl Draw {
             });
         }
         Arc::make_mut(&mut scenario.events).sort_by_key(|e| e.at_ns);
+        scenario.case = Some(CampaignCase {
+            seed: self.master_seed,
+            run_index: self.run_index,
+            base_overrides: base.overrides.len(),
+        });
         Ok(scenario)
     }
 }

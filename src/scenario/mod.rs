@@ -6,6 +6,7 @@ mod checker;
 pub mod dispersion;
 pub mod doc;
 mod error;
+mod events;
 pub mod laws;
 mod load;
 pub mod raw;
@@ -16,6 +17,7 @@ use std::sync::Arc;
 
 pub use doc::{KeyError, KeyPath};
 pub use error::{Location, NotAllowed, Problem, ScenarioError, TableReadError};
+pub use events::{Faults, HIDDEN_FAULT};
 pub use load::{INPUT_LIMIT_BYTES, from_source, load, read_input, resolve_argument};
 
 use crate::control::{ControlMode, JetId, LawValues, ThrusterMode};
@@ -226,6 +228,8 @@ pub struct Scenario {
     /// The `[[events]]` array of the document, kept apart from `doc`.
     pub events_doc: Option<Arc<toml::Value>>,
     pub overrides: Vec<Override>,
+    /// The campaign run this scenario is (`descent sim/run --seed S --run-index K`), if any.
+    pub case: Option<dispersion::CampaignCase>,
     table: Option<Arc<AtmosphereTable>>,
 }
 

@@ -57,6 +57,7 @@ pub(super) fn rebuild(base: &Scenario, set: Override) -> Result<Scenario, Scenar
     )?;
     scenario.events = base.events.clone();
     scenario.events_doc = base.events_doc.clone();
+    scenario.case = base.case;
     Ok(scenario)
 }
 
@@ -327,6 +328,7 @@ fn check(
         events_doc: doc.get("events").cloned().map(Arc::new),
         doc: without_events(doc),
         overrides,
+        case: None,
         table,
     })
 }

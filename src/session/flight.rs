@@ -276,6 +276,57 @@ mod tests {
     }
 
     #[test]
+    fn a_campaign_cases_journal_draws_the_case_again_and_replays_bit_for_bit() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("case.journal.toml");
+        let base =
+            crate::scenario::load("bakry2022-dispersed", &[Override::parse("end.max_time_s=60").unwrap()])
+                .unwrap();
+        // Seed 3, run 52 draws transverse+ failing off at 48.7 s: the fault must come back too.
+        let case = super::super::campaign_case(&base, 3, 52, super::super::Tell::Nothing).unwrap();
+        assert!(case.has_jet_faults(), "{:?}", case.events);
+        let never = Interrupt::never();
+        let mut original = Flight::new(case.clone(), MemoryRecorder::default(), Vec::new())
+            .journaled(path.clone(), String::new());
+        original.advance_to(ticks(3.0) + 321, &never).unwrap();
+        original.apply(Command::SetControl(ControlMode::Manual)).unwrap();
+        original.apply(Command::Fire { jet: JetId::RollMinus, duration_ns: 60_000_000 }).unwrap();
+        original.apply(Command::SetControl(ControlMode::BELLMAN)).unwrap();
+        original.run_to_end(&never).unwrap();
+        let flown = original.finish();
+
+        let text = std::fs::read_to_string(&path).unwrap();
+        let journal = Journal::from_toml(&text).unwrap();
+        assert_eq!(journal.overrides, ["end.max_time_s=60"], "the base's overrides only");
+        let run = journal.campaign.expect("the campaign run is journaled");
+        assert_eq!((run.seed, run.run_index), (3, 52));
+
+        let (replay_scenario, replayer) = super::super::load_journal(&path).unwrap();
+        assert_eq!(replay_scenario.events, case.events, "the drawn faults, drawn again");
+        assert_eq!(replay_scenario.case, case.case);
+        let mut replay =
+            Flight::new(replay_scenario, MemoryRecorder::default(), Vec::new()).replaying(replayer);
+        replay.run_to_end(&never).unwrap();
+        let replayed = replay.finish();
+        assert_eq!(replayed.summary, flown.summary);
+        assert!(journal.expected.unwrap().differences(&replayed.summary).is_empty());
+        assert_eq!(replay.view().samples, original.view().samples);
+        assert_eq!(replay.view().firings, original.view().firings);
+    }
+
+    #[test]
+    fn a_master_seed_beyond_toml_integers_survives_the_journal() {
+        let base = crate::scenario::load("bakry2022-dispersed", &[]).unwrap();
+        let case = super::super::campaign_case(&base, u64::MAX, 2, super::super::Tell::Nothing).unwrap();
+        let journal = Journal::new(&case, String::new());
+        let back = Journal::from_toml(&journal.to_toml().unwrap()).unwrap();
+        let run = back.campaign.unwrap();
+        assert_eq!((run.seed, run.run_index), (u64::MAX, 2));
+        let again = super::super::journal_scenario(&back).unwrap();
+        assert_eq!(again.events, case.events);
+    }
+
+    #[test]
     fn a_journal_that_cannot_be_written_fails_the_flight_at_once() {
         let mut flight = Flight::new(scenario(), MemoryRecorder::default(), Vec::new())
             .journaled("/dev/full".into(), String::new());

@@ -23,30 +23,54 @@ pub fn load_journal(path: &Path) -> Result<(Scenario, Replayer), Failure> {
     let fail = |e: &dyn std::fmt::Display| Failure::setup(anyhow::anyhow!("{}: {e}", path.display()));
     let text = crate::scenario::read_input(path).map_err(|e| fail(&format!("cannot read: {e}")))?;
     let journal = Journal::from_toml(&text).map_err(|e| fail(&e))?;
-    let overrides = journal.parsed_overrides().map_err(|e| fail(&e))?;
-    let scenario = crate::scenario::from_source(journal.source(), &overrides)
-        .map_err(|e| fail(&format!("the journal's scenario: {e}")))?;
+    let scenario = journal_scenario(&journal).map_err(|e| fail(&e.error))?;
     let replayer = Replayer::new(&journal).map_err(|e| fail(&e))?;
     Ok((scenario, replayer))
 }
 
+/// The scenario a journal's flight started with: its text with its overrides and, for a
+/// campaign run, the same draw again (the draw is a function of the seed and index only).
+pub fn journal_scenario(journal: &Journal) -> Result<Scenario, Failure> {
+    let fail = |e: &dyn std::fmt::Display| Failure::setup(anyhow::anyhow!("the journal's scenario: {e}"));
+    let overrides = journal.parsed_overrides().map_err(|e| fail(&e))?;
+    let scenario = crate::scenario::from_source(journal.source(), &overrides).map_err(|e| fail(&e))?;
+    match journal.campaign {
+        Some(run) => campaign_case(&scenario, run.seed, run.run_index, Tell::Nothing),
+        None => Ok(scenario),
+    }
+}
+
+/// What [`campaign_case`] tells the user of the run it draws.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tell {
+    Nothing,
+    /// The drawn values and the jet failures with their jets and times.
+    Everything,
+    /// A drill: the drawn values, and that any jet failures are hidden until they happen.
+    HidingFaults,
+}
+
 /// Run `index` of a campaign with master seed `seed`, as `descent mc` flies it, telling
-/// the user the drawn values unless `quiet`.
-pub fn campaign_case(base: &Scenario, seed: u64, index: u64, quiet: bool) -> Result<Scenario, Failure> {
+/// the user of the draw as `tell` says.
+pub fn campaign_case(base: &Scenario, seed: u64, index: u64, tell: Tell) -> Result<Scenario, Failure> {
     let dispersions = Dispersions::parse(base).map_err(Failure::setup)?;
     let draw = dispersions.draw(seed, index).map_err(|e| Failure::setup(anyhow::anyhow!(e)))?;
     let scenario = draw.apply(base).map_err(Failure::setup)?;
-    if !quiet {
-        let values: Vec<String> = draw.values.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+    if tell == Tell::Nothing {
+        return Ok(scenario);
+    }
+    let values: Vec<String> = draw.values.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+    say(&format!("run {index} of seed {seed} (run seed {:#018x}): {}", draw.seed, values.join(", ")));
+    if tell == Tell::HidingFaults {
+        // Not even whether there are any: that would be a clue too.
+        say("jet failures: hidden until they happen (a drill)");
+    } else if !draw.failures.is_empty() {
         let failures: Vec<String> = draw
             .failures
             .iter()
             .map(|(jet, fault, at)| format!("{jet} {} at {at} s", fault.name()))
             .collect();
-        say(&format!("run {index} of seed {seed} (run seed {:#018x}): {}", draw.seed, values.join(", ")));
-        if !failures.is_empty() {
-            say(&format!("jet failures: {}", failures.join(", ")));
-        }
+        say(&format!("jet failures: {}", failures.join(", ")));
     }
     Ok(scenario)
 }

@@ -1,8 +1,10 @@
 //! Services shared by every front end (headless runs, campaigns, sweeps, the console),
-//! below all of them: the flight driver [`Flight`], loading scenarios and journals,
-//! opening outputs, outcomes and exit codes, the interrupt flag, the option structs the
-//! front ends take, and writing to the user.
+//! below all of them: the flight driver [`Flight`], loading scenarios, journals and
+//! campaign cases, the debrief against the law alone, opening outputs, outcomes and exit
+//! codes, the interrupt flag, the option structs the front ends take, and writing to the
+//! user.
 
+pub mod debrief;
 pub mod flight;
 pub mod interrupt;
 pub mod load;
@@ -11,8 +13,9 @@ pub mod outcome;
 pub mod outputs;
 pub mod say;
 
+pub use debrief::Debrief;
 pub use flight::{Finished, Flight};
 pub use interrupt::Interrupt;
-pub use load::{campaign_case, load_journal, load_scenario};
+pub use load::{Tell, campaign_case, journal_scenario, load_journal, load_scenario};
 pub use outcome::{EXIT_CODES, Failure, Outcome};
 pub use say::{print, say};

@@ -27,6 +27,14 @@ pub struct OutputOptions {
     pub recording: RecordOptions,
 }
 
+/// What the console is asked for beyond a run's outputs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ConsoleOptions {
+    /// A drill: the scheduled jet faults are hidden until they happen, and the flight ends
+    /// with a debrief against the law alone.
+    pub drill: bool,
+}
+
 /// What a campaign asks for.
 #[derive(Clone, Debug)]
 pub struct CampaignOptions {

@@ -1,6 +1,6 @@
-//! The journal of a flight: the scenario it flew (its full text and overrides) and every
-//! operator command with the tick it took effect at, so that replaying it reproduces the
-//! flight bit for bit. Serialised as TOML (`*.journal.toml`).
+//! The journal of a flight: the scenario it flew (its full text and overrides, and which
+//! campaign run it was) and every operator command with the tick it took effect at, so that
+//! replaying it reproduces the flight bit for bit. Serialised as TOML (`*.journal.toml`).
 
 use serde::{Deserialize, Serialize};
 
@@ -30,10 +30,53 @@ pub struct Journal {
     pub interrupted_at_ns: Option<i64>,
     /// The scenario file's text, so the journal replays without it.
     pub scenario_toml: String,
+    /// The campaign run flown (`descent run --seed S --run-index K`): its drawn values and
+    /// jet faults are in neither `scenario_toml` nor `overrides`, so a replay draws them
+    /// again. Absent from journals of other flights (and from those of older builds).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub campaign: Option<CampaignRun>,
     /// How the flight ended, so a replay can check itself against it.
     pub expected: Option<Expected>,
     #[serde(default, rename = "command")]
     pub commands: Vec<JournalLine>,
+}
+
+/// Which run of which campaign a journal's flight flew.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CampaignRun {
+    #[serde(with = "wide")]
+    pub seed: u64,
+    #[serde(with = "wide")]
+    pub run_index: u64,
+}
+
+/// A u64 in TOML, whose integers are i64: as an integer when it fits, else as its decimal
+/// text (a master seed may be any u64).
+mod wide {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    #[derive(Serialize, Deserialize)]
+    #[serde(untagged)]
+    enum Wide {
+        Integer(i64),
+        Text(String),
+    }
+
+    pub fn serialize<S: Serializer>(value: &u64, serializer: S) -> Result<S::Ok, S::Error> {
+        match i64::try_from(*value) {
+            Ok(small) => Wide::Integer(small),
+            Err(_) => Wide::Text(value.to_string()),
+        }
+        .serialize(serializer)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<u64, D::Error> {
+        match Wide::deserialize(deserializer)? {
+            Wide::Integer(small) => u64::try_from(small).map_err(serde::de::Error::custom),
+            Wide::Text(text) => text.parse().map_err(serde::de::Error::custom),
+        }
+    }
 }
 
 /// The end of the flown flight, to the bit: what a replay must reproduce.
@@ -198,15 +241,19 @@ impl Action {
 impl Journal {
     /// An empty journal for a flight of `scenario`, as the flight starts (a scenario changed
     /// by `set` commands during the flight carries them as overrides: not what to replay).
+    /// A campaign run keeps its base's overrides and its seed and index: the draw's own
+    /// overrides are drawn again on replay, with the faults they come with.
     pub fn new(scenario: &Scenario, created: String) -> Self {
+        let own = scenario.case.map_or(scenario.overrides.len(), |c| c.base_overrides);
         Self {
             version: JOURNAL_VERSION,
             scenario: scenario.name.clone(),
             origin: scenario.source.label(),
-            overrides: scenario.overrides.iter().map(|o| o.text.clone()).collect(),
+            overrides: scenario.overrides.iter().take(own).map(|o| o.text.clone()).collect(),
             created,
             interrupted_at_ns: None,
             scenario_toml: scenario.source.text.clone(),
+            campaign: scenario.case.map(|c| CampaignRun { seed: c.seed, run_index: c.run_index }),
             expected: None,
             commands: Vec::new(),
         }

@@ -21,10 +21,10 @@ use std::time::{Duration, Instant};
 use ratatui::DefaultTerminal;
 use ratatui::crossterm::event::Event;
 
-use crate::scenario::Scenario;
-use crate::session::options::OutputOptions;
+use crate::scenario::{Faults, Scenario};
+use crate::session::options::{ConsoleOptions, OutputOptions};
 use crate::session::outputs::{self, RecordByDefault};
-use crate::session::{Failure, Flight, Interrupt, Outcome, interrupt, print, say};
+use crate::session::{Debrief, Failure, Flight, Interrupt, Outcome, interrupt, journal_scenario, print, say};
 use crate::sim::Level;
 use crate::sim::journal::Replayer;
 use app::{Action, App, Effect};
@@ -43,9 +43,10 @@ pub fn run(
     scenario: Scenario,
     replayer: Option<Replayer>,
     output: &OutputOptions,
+    options: ConsoleOptions,
 ) -> Result<Outcome, Failure> {
     interrupt::install();
-    let mut console = Console::new(scenario, output.clone(), replayer)?;
+    let mut console = Console::new(scenario, output.clone(), replayer, options)?;
     let mut terminal =
         ratatui::try_init().map_err(|e| Failure::setup(anyhow::anyhow!("cannot open the console: {e}")))?;
     let result = console.run(&mut terminal);
@@ -63,6 +64,9 @@ pub fn run(
     }
     // Stdout may have gone with the terminal; the journal and recording are written.
     let _nobody_to_tell = print(&summary.to_string());
+    if let Some(debrief) = console.final_debrief(&summary) {
+        let _nobody_to_tell = print(&debrief.to_string());
+    }
     for note in console.notes() {
         say(note);
     }
@@ -85,8 +89,11 @@ impl Session {
         output: &OutputOptions,
         replayer: Option<Replayer>,
         first_note: Option<&str>,
+        options: ConsoleOptions,
     ) -> Result<Self, Failure> {
-        let outputs = outputs::open(&scenario, output, RecordByDefault::Yes)?;
+        let faults = if options.drill { Faults::Hidden } else { Faults::Shown };
+        let shown = if options.drill { scenario.drill_view() } else { scenario.clone() };
+        let outputs = outputs::open(&shown, output, RecordByDefault::Yes)?;
         let journal_path = match &outputs.recording_path {
             Some(path) => path.with_extension("journal.toml"),
             None => outputs::default_recording_path(&scenario.name, Path::new(outputs::RECORDINGS_FOLDER))
@@ -104,6 +111,9 @@ impl Session {
         let mut history = History::default();
         if let Some(note) = first_note {
             history.note(0.0, Level::Info, note);
+        }
+        for line in scenario.event_lines(faults) {
+            history.note(0.0, Level::Info, format!("scheduled: {line}"));
         }
         let mut flight = Flight::new(scenario, history, outputs.recorders)
             .journaled(journal_path, jiff::Timestamp::now().to_string());
@@ -160,12 +170,20 @@ struct Console {
     margin: Option<f64>,
     behind: bool,
     finished_notes: Vec<String>,
+    options: ConsoleOptions,
+    /// Worked out once, when a flight that has one ends (a drill, a campaign case).
+    debrief: Option<Debrief>,
 }
 
 impl Console {
-    fn new(scenario: Scenario, output: OutputOptions, replayer: Option<Replayer>) -> Result<Self, Failure> {
+    fn new(
+        scenario: Scenario,
+        output: OutputOptions,
+        replayer: Option<Replayer>,
+        options: ConsoleOptions,
+    ) -> Result<Self, Failure> {
         let replaying = replayer.is_some();
-        let session = Session::start(scenario, &output, replayer, None)?;
+        let session = Session::start(scenario, &output, replayer, None, options)?;
         let clock = Instant::now();
         let app = App { replaying, ..App::default() };
         Ok(Self {
@@ -180,6 +198,8 @@ impl Console {
             margin: None,
             behind: false,
             finished_notes: Vec::new(),
+            options,
+            debrief: None,
         })
     }
 
@@ -191,6 +211,9 @@ impl Console {
         while !self.app.quitting {
             let frame_start = self.now_s();
             self.advance(frame_start);
+            if self.debrief.is_none() && !self.session.flight.sim().is_running() {
+                self.debrief = self.debrief_of(self.session.flight.sim().summary());
+            }
             // SIGTERM/SIGHUP, or a terminal that went away: close down cleanly.
             if terminal::hung_up() || self.input.disconnected() {
                 self.terminal_gone = true;
@@ -306,26 +329,26 @@ impl Console {
         }
     }
 
-    /// A new flight of the same scenario (as it started), with new outputs.
+    /// A new flight of the same scenario (as it started: a campaign case drawn again), with
+    /// new outputs.
     fn restart(&mut self) {
-        let scenario = self.session.flight.sim().scenario().clone();
-        let initial =
-            match crate::scenario::from_source((*scenario.source).clone(), &self.initial_overrides()) {
-                Ok(s) => s,
-                Err(e) => {
-                    self.app.status = Some(format!("cannot restart: {e}"));
-                    return;
-                }
-            };
+        let initial = match self.initial_scenario() {
+            Ok(s) => s,
+            Err(e) => {
+                self.app.status = Some(format!("cannot restart: {}", e.error));
+                return;
+            }
+        };
         self.session.finish();
         self.finished_notes.append(&mut self.session.notes);
         let mut output = self.output.clone();
         if let Some(path) = &output.recording.record {
             output.recording.record = Some(next_free(path));
         }
-        match Session::start(initial, &output, None, Some("restarted")) {
+        match Session::start(initial, &output, None, Some("restarted"), self.options) {
             Ok(session) => {
                 self.session = session;
+                self.debrief = None;
                 self.app = App { paused: self.app.paused, ..App::default() };
                 self.pacer = Pacer::new(self.now_s(), 0);
                 if self.app.paused {
@@ -336,8 +359,31 @@ impl Console {
         }
     }
 
-    fn initial_overrides(&self) -> Vec<crate::scenario::Override> {
-        self.session.flight.journal().and_then(|j| j.parsed_overrides().ok()).unwrap_or_default()
+    /// The scenario the flight started with (before the operator's `set`s), from its journal.
+    fn initial_scenario(&self) -> Result<Scenario, Failure> {
+        match self.session.flight.journal() {
+            Some(journal) => journal_scenario(journal),
+            None => Err(Failure::setup(anyhow::anyhow!("the flight has no journal"))),
+        }
+    }
+
+    /// The debrief of a drill or a campaign case's flight that ended with `operator`: the
+    /// same case flown by the law alone beside it; none for other flights.
+    fn debrief_of(&self, operator: crate::sim::Summary) -> Option<Debrief> {
+        if !self.options.drill && self.session.flight.sim().scenario().case.is_none() {
+            return None;
+        }
+        let initial = self.initial_scenario().ok()?;
+        Some(Debrief::of(&initial, operator))
+    }
+
+    /// The debrief to print after the flight's final `summary` (the law's flight is flown
+    /// only if the flight ended before it was).
+    fn final_debrief(&self, summary: &crate::sim::Summary) -> Option<Debrief> {
+        match &self.debrief {
+            Some(d) => Some(Debrief { operator: summary.clone(), law_alone: d.law_alone.clone() }),
+            None => self.debrief_of(summary.clone()),
+        }
     }
 
     fn screen(&self) -> Screen<'_> {
@@ -349,6 +395,7 @@ impl Console {
             recording: &self.session.recording_label,
             pace: Pace { warp, behind: self.behind, margin: self.margin },
             theme: self.theme,
+            debrief: self.debrief.as_ref(),
         }
     }
 

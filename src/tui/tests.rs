@@ -30,7 +30,8 @@ fn render(
 ) -> Terminal<TestBackend> {
     let mut terminal = Terminal::new(TestBackend::new(width, height)).unwrap();
     let pace = Pace { warp: "x10".into(), behind: false, margin: Some(42.0) };
-    let screen = Screen { app, sim, flight, recording: "recordings/bakry2022-TEST.rrd", pace, theme };
+    let screen =
+        Screen { app, sim, flight, recording: "recordings/bakry2022-TEST.rrd", pace, theme, debrief: None };
     terminal.draw(|frame| view::draw(frame, &screen)).unwrap();
     terminal
 }

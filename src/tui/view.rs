@@ -66,6 +66,8 @@ pub struct Screen<'a> {
     pub recording: &'a str,
     pub pace: Pace,
     pub theme: Theme,
+    /// The flight against the law alone, once a drill or a campaign case has ended.
+    pub debrief: Option<&'a crate::session::Debrief>,
 }
 
 pub fn draw(frame: &mut Frame, screen: &Screen) {
@@ -502,7 +504,8 @@ fn draw_help(frame: &mut Frame, s: &Screen) {
 
 fn draw_outcome(frame: &mut Frame, s: &Screen) {
     let summary = s.sim.summary();
-    let area = centered(frame.area(), 70, 12);
+    let debrief = s.debrief.map(crate::session::Debrief::lines).unwrap_or_default();
+    let area = centered(frame.area(), 70, 12 + debrief.len() as u16);
     let time = |t: Option<f64>| t.map_or_else(|| "never".to_string(), |t| format!("{t:.2} s"));
     let verdict = if summary.criteria_met { "criteria MET" } else { "criteria NOT MET" };
     let verdict_style = if summary.criteria_met { s.theme.fg(Color::Green) } else { s.theme.fg(Color::Red) }
@@ -532,6 +535,7 @@ fn draw_outcome(frame: &mut Frame, s: &Screen) {
     if let Some(error) = &summary.error {
         lines.push(Line::from(Span::styled(format!(" {error}"), s.theme.fg(Color::Red))));
     }
+    lines.extend(debrief.into_iter().map(Line::from));
     lines.push(Line::from(Span::styled(
         " q: quit   R: restart",
         Style::default().add_modifier(Modifier::DIM),
