@@ -114,7 +114,8 @@ pub const MC_HELP: &str = "\
 Each run's seed is derived from the master seed and the run index only, so results do not depend
 on --jobs; --shard I/N runs the I-th contiguous block of the indices, and the shards' CSVs
 (without their repeated headers) concatenate into the whole campaign's. Reproduce one run with
-`descent sim SCENARIO --seed S --run-index K`.
+`descent sim SCENARIO --seed S --run-index K`, or fly it in the console with `descent run SCENARIO
+--seed S --run-index K` (printed under each worst run; add --drill to keep its jet faults hidden).
 
 Exit codes: 0 campaign completed (1 with --min-pass-rate when the pass rate is below it);
 2 bad usage or scenario; 3 I/O failure; 130 interrupted (Ctrl-C, SIGTERM, SIGHUP, SIGQUIT; the finished

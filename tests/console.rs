@@ -236,3 +236,36 @@ fn without_a_terminal_run_says_so_and_flies_headless() {
     let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(summary["end_reason"], "parachute");
 }
+
+#[test]
+fn a_drill_hides_the_fault_until_it_happens_and_ends_with_a_debrief() {
+    if !tmux_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    // Run 52 of seed 3 draws transverse+ failing off at 48.7 s.
+    let case = "bakry2022-dispersed --seed 3 --run-index 52 --drill --set end.max_time_s=60";
+    let pane = Pane::start(
+        &format!("descent-drill-{}", std::process::id()),
+        dir.path(),
+        120,
+        40,
+        &console_command(dir.path(), case),
+    );
+    let start = pane.wait_for("the console running", |s| s.contains("RUNNING") && s.contains("loaded"));
+    assert!(start.contains("scheduled: jet fault: hidden until it"), "{start}");
+    assert!(!start.contains("fails off") && !start.contains("48.7"), "{start}");
+    pane.keys(&["+", "+", "+", "+", "+", "+", "+", "+"]);
+    // Waiting for the whole table: a capture may catch a frame half drawn.
+    pane.wait_for("the debrief in the outcome panel", |s| {
+        s.contains("debrief, at end") && s.contains("law alone") && s.contains("time_limit")
+    });
+    pane.keys(&["q"]);
+    let exit = wait_for_file(&dir.path().join("exit.txt"));
+    assert_eq!(exit.trim(), "1", "the time limit comes before the parachute");
+    let after = pane.capture_history();
+    let summary = after.find("scenario bakry2022-dispersed: time limit").expect("the summary");
+    assert!(after[summary..].contains("law alone"), "the debrief follows the summary:\n{after}");
+    let journal = std::fs::read_to_string(dir.path().join("run.journal.toml")).unwrap();
+    assert!(journal.contains("[campaign]") && journal.contains("run_index = 52"), "{journal}");
+}

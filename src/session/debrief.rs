@@ -22,20 +22,18 @@ impl Debrief {
         Self { operator, law_alone: law_alone(scenario) }
     }
 
-    /// The table's lines, without a trailing newline: what the outcome panel shows.
+    /// The table's lines, without a trailing newline: what the outcome panel shows. α and
+    /// ω_x are those at the end: at deploy when the flight reached the parachute.
     pub fn lines(&self) -> Vec<String> {
         let (op, law) = (&self.operator, &self.law_alone);
         let pulses = |s: &Summary| s.pulses.values().sum::<u64>().to_string();
-        let row = |name: &str, op: String, law: String| format!("  {name:<16} {op:>12} {law:>12}");
+        let row = |name: &str, op: String, law: String| format!("  {name:<18} {op:>12} {law:>12}");
+        let number = |value: f64| format!("{value:.4}");
         vec![
-            format!("  {:<16} {:>12} {:>12}", "debrief", "operator", "law alone"),
-            row("alpha at deploy", format!("{:.4}", op.alpha_end_rad), format!("{:.4}", law.alpha_end_rad)),
-            row(
-                "omega_x at deploy",
-                format!("{:.4}", op.omega_x_end_rad_s),
-                format!("{:.4}", law.omega_x_end_rad_s),
-            ),
-            row("propellant kg", format!("{:.4}", op.propellant_kg), format!("{:.4}", law.propellant_kg)),
+            row("debrief, at end", "operator".into(), "law alone".into()),
+            row("alpha rad", number(op.alpha_end_rad), number(law.alpha_end_rad)),
+            row("omega_x rad/s", number(op.omega_x_end_rad_s), number(law.omega_x_end_rad_s)),
+            row("propellant kg", number(op.propellant_kg), number(law.propellant_kg)),
             row("pulses", pulses(op), pulses(law)),
             row("end", op.end_reason.to_string(), law.end_reason.to_string()),
         ]
@@ -95,7 +93,7 @@ mod tests {
         assert_ne!(debrief.operator.propellant_kg, debrief.law_alone.propellant_kg);
         let text = debrief.to_string();
         assert_eq!(text.lines().count(), 6, "{text}");
-        for word in ["operator", "law alone", "alpha at deploy", "omega_x", "propellant", "pulses", "end"] {
+        for word in ["operator", "law alone", "alpha rad", "omega_x rad/s", "propellant", "pulses", "end"] {
             assert!(text.contains(word), "{word} in\n{text}");
         }
         assert!(text.contains(&format!("{:.4}", debrief.law_alone.propellant_kg)), "{text}");
