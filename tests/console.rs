@@ -253,7 +253,10 @@ fn a_drill_hides_the_fault_until_it_happens_and_ends_with_a_debrief() {
         &console_command(dir.path(), case),
     );
     let start = pane.wait_for("the console running", |s| s.contains("RUNNING") && s.contains("loaded"));
-    assert!(start.contains("scheduled: jet fault: hidden until it"), "{start}");
+    assert!(
+        start.contains("scheduled: jet faults the campaign") && start.contains("hidden until"),
+        "{start}"
+    );
     assert!(!start.contains("fails off") && !start.contains("48.7"), "{start}");
     pane.keys(&["+", "+", "+", "+", "+", "+", "+", "+"]);
     // Waiting for the whole table: a capture may catch a frame half drawn.

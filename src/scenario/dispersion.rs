@@ -194,7 +194,7 @@ impl Draw {
             Arc::make_mut(&mut scenario.events).push(Event {
                 at_ns: ticks(*at_s),
                 action,
-                file_index: usize::MAX,
+                file_index: Event::DRAWN,
             });
         }
         Arc::make_mut(&mut scenario.events).sort_by_key(|e| e.at_ns);

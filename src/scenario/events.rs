@@ -8,6 +8,10 @@ use crate::integrate::seconds;
 /// What a drill shows in place of a jet fault: neither the jet nor the time.
 pub const HIDDEN_FAULT: &str = "jet fault: hidden until it happens";
 
+/// What a drill of a campaign case shows in place of the faults it drew: one line whether it
+/// drew none or several, since even that is a clue.
+pub const HIDDEN_DRAWN_FAULTS: &str = "jet faults the campaign drew, if any: hidden until they happen";
+
 /// Whether the event list shows the jet faults.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Faults {
@@ -36,6 +40,9 @@ impl EventAction {
 }
 
 impl Event {
+    /// The `file_index` of a jet failure a campaign drew (not in the file).
+    pub const DRAWN: usize = usize::MAX;
+
     /// `t =   40.000 s  roll- fails off`, or [`HIDDEN_FAULT`] alone for a hidden fault.
     pub fn line(&self, faults: Faults) -> String {
         if faults == Faults::Hidden && self.action.is_jet_fault() {
@@ -46,9 +53,20 @@ impl Event {
 }
 
 impl Scenario {
-    /// One line per scheduled event (a campaign case's drawn faults included), in time order.
+    /// One line per scheduled event (a campaign case's drawn faults included), in time order;
+    /// in a drill of a campaign case its drawn faults are one line at the end.
     pub fn event_lines(&self, faults: Faults) -> Vec<String> {
-        self.events.iter().map(|e| e.line(faults)).collect()
+        let hidden = faults == Faults::Hidden;
+        let mut lines: Vec<String> = self
+            .events
+            .iter()
+            .filter(|e| !(hidden && e.file_index == Event::DRAWN))
+            .map(|e| e.line(faults))
+            .collect();
+        if hidden && self.case.is_some() {
+            lines.push(HIDDEN_DRAWN_FAULTS.to_string());
+        }
+        lines
     }
 
     /// Whether any jet fault is scheduled (in the file, or drawn for a campaign case).
@@ -129,6 +147,19 @@ mod tests {
         let text = lines.join("\n");
         assert!(!text.contains("roll") && !text.contains("40"), "{text}");
         assert!(text.contains("hidden until it happens"));
+    }
+
+    #[test]
+    fn a_drill_of_a_campaign_case_does_not_tell_whether_it_drew_a_fault() {
+        let base = super::super::load("bakry2022-dispersed", &[]).unwrap();
+        let dispersions = super::super::dispersion::Dispersions::parse(&base).unwrap();
+        let case = |index| dispersions.draw(3, index).unwrap().apply(&base).unwrap();
+        // Run 52 of seed 3 draws transverse+ failing off at 48.7 s; run 5 draws no failure.
+        let (faulty, clean) = (case(52), case(5));
+        assert!(faulty.has_jet_faults() && !clean.has_jet_faults());
+        assert!(faulty.event_lines(Faults::Shown)[0].contains("transverse+ fails off"));
+        assert_eq!(faulty.event_lines(Faults::Hidden), clean.event_lines(Faults::Hidden));
+        assert_eq!(faulty.event_lines(Faults::Hidden), [HIDDEN_DRAWN_FAULTS]);
     }
 
     #[test]

@@ -17,7 +17,7 @@ use std::sync::Arc;
 
 pub use doc::{KeyError, KeyPath};
 pub use error::{Location, NotAllowed, Problem, ScenarioError, TableReadError};
-pub use events::{Faults, HIDDEN_FAULT};
+pub use events::{Faults, HIDDEN_DRAWN_FAULTS, HIDDEN_FAULT};
 pub use load::{INPUT_LIMIT_BYTES, from_source, load, read_input, resolve_argument};
 
 use crate::control::{ControlMode, JetId, LawValues, ThrusterMode};
@@ -199,7 +199,8 @@ pub enum EventAction {
 pub struct Event {
     pub at_ns: i64,
     pub action: EventAction,
-    /// Its index in the file's `[[events]]`, for messages.
+    /// Its index in the file's `[[events]]`, for messages ([`Event::DRAWN`] for a campaign
+    /// case's drawn jet failure).
     pub file_index: usize,
 }
 

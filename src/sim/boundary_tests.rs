@@ -130,4 +130,5 @@ fn an_operator_set_on_a_period_start_follows_that_instants_sample() {
     let starts: Vec<i64> =
         roll_firings(&memory).iter().map(|f| f.t_ns).filter(|&t| t >= ticks(2.0)).collect();
     assert_eq!(starts[..3], [ticks(2.0), ticks(2.125), ticks(2.25)]);
+    assert_ledger_balances(&sim);
 }
