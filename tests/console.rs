@@ -380,3 +380,31 @@ fn a_drill_hides_the_fault_until_it_happens_and_ends_with_a_debrief() {
     let journal = std::fs::read_to_string(dir.path().join("run.journal.toml")).unwrap();
     assert!(journal.contains("[campaign]") && journal.contains("run_index = 52"), "{journal}");
 }
+
+#[test]
+fn a_campaign_case_shows_its_drawn_values_in_the_log() {
+    if !tmux_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let pane = Pane::start(
+        &format!("descent-case-{}", std::process::id()),
+        dir.path(),
+        160,
+        48,
+        &console_command(dir.path(), "bakry2022-dispersed --seed 3 --run-index 5"),
+    );
+    let screen = pane.wait_for("the case's values", |s| s.contains("campaign run 5 of seed 3"));
+    // The same values `descent sim` draws for that case.
+    let sim = Command::new(binary())
+        .args(["sim", "bakry2022-dispersed", "--seed", "3", "--run-index", "5", "--no-record", "--json"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    let told = String::from_utf8_lossy(&sim.stderr);
+    // `run 5 of seed 3 (run seed 0x…): KEY = VALUE, …`: the first key drawn.
+    let first = told.split("): ").nth(1).and_then(|v| v.split(" = ").next()).unwrap_or_default().to_string();
+    assert!(!first.is_empty() && screen.contains(&first), "{first} not in:\n{screen}");
+    pane.keys(&["q", "q"]);
+    wait_for_file(&dir.path().join("exit.txt"));
+}

@@ -89,6 +89,19 @@ struct Session {
     opening: Vec<String>,
 }
 
+/// A campaign case's drawn values, for the top of the log (its jet faults are among the
+/// scheduled events, masked in a drill).
+fn drawn_values(scenario: &Scenario) -> Option<String> {
+    let case = scenario.case?;
+    let drawn: Vec<String> = scenario
+        .overrides
+        .iter()
+        .skip(case.base_overrides)
+        .map(|o| o.text.trim_end_matches(" (dispersed)").replace('=', " = "))
+        .collect();
+    Some(format!("campaign run {} of seed {}: {}", case.run_index, case.seed, drawn.join(", ")))
+}
+
 /// A history whose log starts with the console's `opening` lines.
 fn fresh_history(opening: &[String]) -> History {
     let mut history = History::default();
@@ -125,6 +138,7 @@ impl Session {
             None => "off".to_string(),
         };
         let mut opening: Vec<String> = first_note.map(str::to_string).into_iter().collect();
+        opening.extend(drawn_values(&scenario));
         opening.extend(scenario.event_lines(faults).into_iter().map(|line| format!("scheduled: {line}")));
         let history = fresh_history(&opening);
         let mut flight = Flight::new(scenario, history, outputs.recorders)
