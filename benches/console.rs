@@ -42,6 +42,7 @@ fn frame_benchmarks(c: &mut Criterion) {
                         reading: descent::tui::pacer::PaceReading::Margin(400.0),
                     },
                     theme: Theme { color: true },
+                    debrief: None,
                 };
                 terminal.draw(|frame| view::draw(frame, black_box(&screen))).unwrap();
             })

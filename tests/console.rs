@@ -344,3 +344,67 @@ fn without_a_terminal_run_says_so_and_flies_headless() {
     let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(summary["end_reason"], "parachute");
 }
+
+#[test]
+fn a_drill_hides_the_fault_until_it_happens_and_ends_with_a_debrief() {
+    if !tmux_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    // Run 52 of seed 3 draws transverse+ failing off at 48.7 s.
+    let case = "bakry2022-dispersed --seed 3 --run-index 52 --drill --set end.max_time_s=60";
+    let pane = Pane::start(
+        &format!("descent-drill-{}", std::process::id()),
+        dir.path(),
+        120,
+        40,
+        &console_command(dir.path(), case),
+    );
+    let start = pane.wait_for("the console running", |s| s.contains("RUNNING") && s.contains("loaded"));
+    assert!(
+        start.contains("scheduled: jet faults the campaign") && start.contains("hidden until"),
+        "{start}"
+    );
+    assert!(!start.contains("fails off") && !start.contains("48.7"), "{start}");
+    pane.keys(&["+", "+", "+", "+", "+", "+", "+", "+"]);
+    // Waiting for the whole table: a capture may catch a frame half drawn.
+    pane.wait_for("the debrief in the outcome panel", |s| {
+        s.contains("debrief, at end") && s.contains("law alone") && s.contains("time_limit")
+    });
+    pane.keys(&["q"]);
+    let exit = wait_for_file(&dir.path().join("exit.txt"));
+    assert_eq!(exit.trim(), "1", "the time limit comes before the parachute");
+    let after = pane.capture_history();
+    let summary = after.find("scenario bakry2022-dispersed: time limit").expect("the summary");
+    assert!(after[summary..].contains("law alone"), "the debrief follows the summary:\n{after}");
+    let journal = std::fs::read_to_string(dir.path().join("run.journal.toml")).unwrap();
+    assert!(journal.contains("[campaign]") && journal.contains("run_index = 52"), "{journal}");
+}
+
+#[test]
+fn a_campaign_case_shows_its_drawn_values_in_the_log() {
+    if !tmux_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let pane = Pane::start(
+        &format!("descent-case-{}", std::process::id()),
+        dir.path(),
+        160,
+        48,
+        &console_command(dir.path(), "bakry2022-dispersed --seed 3 --run-index 5"),
+    );
+    let screen = pane.wait_for("the case's values", |s| s.contains("campaign run 5 of seed 3"));
+    // The same values `descent sim` draws for that case.
+    let sim = Command::new(binary())
+        .args(["sim", "bakry2022-dispersed", "--seed", "3", "--run-index", "5", "--no-record", "--json"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    let told = String::from_utf8_lossy(&sim.stderr);
+    // `run 5 of seed 3 (run seed 0x…): KEY = VALUE, …`: the first key drawn.
+    let first = told.split("): ").nth(1).and_then(|v| v.split(" = ").next()).unwrap_or_default().to_string();
+    assert!(!first.is_empty() && screen.contains(&first), "{first} not in:\n{screen}");
+    pane.keys(&["q", "q"]);
+    wait_for_file(&dir.path().join("exit.txt"));
+}

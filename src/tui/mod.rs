@@ -22,10 +22,10 @@ use std::time::{Duration, Instant};
 use ratatui::DefaultTerminal;
 use ratatui::crossterm::event::Event;
 
-use crate::scenario::Scenario;
-use crate::session::options::OutputOptions;
+use crate::scenario::{Faults, Scenario};
+use crate::session::options::{ConsoleOptions, OutputOptions};
 use crate::session::outputs::{self, RecordByDefault};
-use crate::session::{Failure, Flight, Interrupt, Outcome, interrupt, print, say};
+use crate::session::{Debrief, Failure, Flight, Interrupt, Outcome, interrupt, journal_scenario, print, say};
 use crate::sim::Level;
 use crate::sim::journal::{Expected, Replayer};
 use app::{Action, App, Effect};
@@ -44,9 +44,10 @@ pub fn run(
     scenario: Scenario,
     replayer: Option<Replayer>,
     output: &OutputOptions,
+    options: ConsoleOptions,
 ) -> Result<Outcome, Failure> {
     interrupt::install();
-    let mut console = Console::new(scenario, output.clone(), replayer)?;
+    let mut console = Console::new(scenario, output.clone(), replayer, options)?;
     let mut terminal =
         ratatui::try_init().map_err(|e| Failure::setup(anyhow::anyhow!("cannot open the console: {e}")))?;
     let result = console.run(&mut terminal);
@@ -64,6 +65,9 @@ pub fn run(
     }
     // Stdout may have gone with the terminal; the journal and recording are written.
     let _nobody_to_tell = print(&summary.to_string());
+    if let Some(debrief) = console.final_debrief(&summary) {
+        let _nobody_to_tell = print(&debrief.to_string());
+    }
     for note in console.notes() {
         say(note);
     }
@@ -80,6 +84,31 @@ struct Session {
     /// While a journal is replayed: the end it recorded (None: it has none, the flight
     /// was killed), said once the replay ends.
     replay_expected: Option<Option<Expected>>,
+    /// The console's own lines at the top of the log (a restart, the scheduled events),
+    /// for a rewind's fresh log too.
+    opening: Vec<String>,
+}
+
+/// A campaign case's drawn values, for the top of the log (its jet faults are among the
+/// scheduled events, masked in a drill).
+fn drawn_values(scenario: &Scenario) -> Option<String> {
+    let case = scenario.case?;
+    let drawn: Vec<String> = scenario
+        .overrides
+        .iter()
+        .skip(case.base_overrides)
+        .map(|o| o.text.trim_end_matches(" (dispersed)").replace('=', " = "))
+        .collect();
+    Some(format!("campaign run {} of seed {}: {}", case.run_index, case.seed, drawn.join(", ")))
+}
+
+/// A history whose log starts with the console's `opening` lines.
+fn fresh_history(opening: &[String]) -> History {
+    let mut history = History::default();
+    for line in opening {
+        history.note(0.0, Level::Info, line.clone());
+    }
+    history
 }
 
 impl Session {
@@ -89,8 +118,11 @@ impl Session {
         output: &OutputOptions,
         replayer: Option<Replayer>,
         first_note: Option<&str>,
+        options: ConsoleOptions,
     ) -> Result<Self, Failure> {
-        let outputs = outputs::open(&scenario, output, RecordByDefault::Yes)?;
+        let faults = if options.drill { Faults::Hidden } else { Faults::Shown };
+        let shown = if options.drill { scenario.drill_view() } else { scenario.clone() };
+        let outputs = outputs::open(&shown, output, RecordByDefault::Yes)?;
         let journal_path = match &outputs.recording_path {
             Some(path) => path.with_extension("journal.toml"),
             None => outputs::default_recording_path(&scenario.name, Path::new(outputs::RECORDINGS_FOLDER))
@@ -105,10 +137,10 @@ impl Session {
             None if output.recording.connect.is_some() => "live viewer".to_string(),
             None => "off".to_string(),
         };
-        let mut history = History::default();
-        if let Some(note) = first_note {
-            history.note(0.0, Level::Info, note);
-        }
+        let mut opening: Vec<String> = first_note.map(str::to_string).into_iter().collect();
+        opening.extend(drawn_values(&scenario));
+        opening.extend(scenario.event_lines(faults).into_iter().map(|line| format!("scheduled: {line}")));
+        let history = fresh_history(&opening);
         let mut flight = Flight::new(scenario, history, outputs.recorders)
             .journaled(journal_path, jiff::Timestamp::now().to_string());
         if let Some(replayer) = replayer {
@@ -121,6 +153,7 @@ impl Session {
             recording_path: outputs.recording_path,
             notes: outputs.notes,
             replay_expected,
+            opening,
         };
         // Start the flight (the entry sample, the commands due at t = 0).
         session.advance_to(0);
@@ -191,12 +224,20 @@ struct Console {
     theme: Theme,
     meter: PaceMeter,
     finished_notes: Vec<String>,
+    options: ConsoleOptions,
+    /// Worked out once, when a flight that has one ends (a drill, a campaign case).
+    debrief: Option<Debrief>,
 }
 
 impl Console {
-    fn new(scenario: Scenario, output: OutputOptions, replayer: Option<Replayer>) -> Result<Self, Failure> {
+    fn new(
+        scenario: Scenario,
+        output: OutputOptions,
+        replayer: Option<Replayer>,
+        options: ConsoleOptions,
+    ) -> Result<Self, Failure> {
         let replaying = replayer.is_some();
-        let session = Session::start(scenario, &output, replayer, None)?;
+        let session = Session::start(scenario, &output, replayer, None, options)?;
         let clock = Instant::now();
         let completions = session.flight.sim().scenario().settable_keys();
         let app = App { replaying, completions, ..App::default() };
@@ -211,6 +252,8 @@ impl Console {
             theme: Theme::from_env(),
             meter: PaceMeter::default(),
             finished_notes: Vec::new(),
+            options,
+            debrief: None,
         })
     }
 
@@ -227,6 +270,9 @@ impl Console {
                 self.log(level, text.clone());
                 self.app.say(text);
                 self.app.replaying = false;
+            }
+            if self.debrief.is_none() && !self.session.flight.sim().is_running() {
+                self.debrief = self.debrief_of(self.session.flight.sim().summary());
             }
             // SIGTERM/SIGHUP, or a terminal that went away: close down cleanly.
             if terminal::hung_up() || self.input.disconnected() {
@@ -375,7 +421,7 @@ impl Console {
             .cloned()
             .collect();
         let started = Instant::now();
-        match self.session.flight.rewind(to_ns, History::default()) {
+        match self.session.flight.rewind(to_ns, fresh_history(&self.session.opening)) {
             Ok(rewound) => {
                 let took_ms = started.elapsed().as_secs_f64() * 1e3;
                 let (from_s, to_s) =
@@ -394,31 +440,33 @@ impl Console {
                 self.app.paused = true;
                 self.pacer.pause();
                 self.meter.reset();
+                // The flight goes on: its debrief is made again when it ends.
+                self.debrief = None;
             }
             Err(e) => self.refuse(format!("cannot rewind: {e}")),
         }
     }
 
-    /// A new flight of the same scenario (as it started), with new outputs.
+    /// A new flight of the same scenario (as it started: a campaign case drawn again), with
+    /// new outputs.
     fn restart(&mut self) {
-        let scenario = self.session.flight.sim().scenario().clone();
-        let initial =
-            match crate::scenario::from_source((*scenario.source).clone(), &self.initial_overrides()) {
-                Ok(s) => s,
-                Err(e) => {
-                    self.refuse(format!("cannot restart: {e}"));
-                    return;
-                }
-            };
+        let initial = match self.initial_scenario() {
+            Ok(s) => s,
+            Err(e) => {
+                self.refuse(format!("cannot restart: {}", e.error));
+                return;
+            }
+        };
         self.session.finish();
         self.finished_notes.append(&mut self.session.notes);
         let mut output = self.output.clone();
         if let Some(path) = &output.recording.record {
             output.recording.record = Some(next_free(path));
         }
-        match Session::start(initial, &output, None, Some("restarted")) {
+        match Session::start(initial, &output, None, Some("restarted"), self.options) {
             Ok(session) => {
                 self.session = session;
+                self.debrief = None;
                 let completions = std::mem::take(&mut self.app.completions);
                 let set_history = std::mem::take(&mut self.app.set_history);
                 self.app = App { paused: self.app.paused, completions, set_history, ..App::default() };
@@ -432,8 +480,31 @@ impl Console {
         }
     }
 
-    fn initial_overrides(&self) -> Vec<crate::scenario::Override> {
-        self.session.flight.journal().and_then(|j| j.parsed_overrides().ok()).unwrap_or_default()
+    /// The scenario the flight started with (before the operator's `set`s), from its journal.
+    fn initial_scenario(&self) -> Result<Scenario, Failure> {
+        match self.session.flight.journal() {
+            Some(journal) => journal_scenario(journal),
+            None => Err(Failure::setup(anyhow::anyhow!("the flight has no journal"))),
+        }
+    }
+
+    /// The debrief of a drill or a campaign case's flight that ended with `operator`: the
+    /// same case flown by the law alone beside it; none for other flights.
+    fn debrief_of(&self, operator: crate::sim::Summary) -> Option<Debrief> {
+        if !self.options.drill && self.session.flight.sim().scenario().case.is_none() {
+            return None;
+        }
+        let initial = self.initial_scenario().ok()?;
+        Some(Debrief::of(&initial, operator))
+    }
+
+    /// The debrief to print after the flight's final `summary` (the law's flight is flown
+    /// only if the flight ended before it was).
+    fn final_debrief(&self, summary: &crate::sim::Summary) -> Option<Debrief> {
+        match &self.debrief {
+            Some(d) => Some(Debrief { operator: summary.clone(), law_alone: d.law_alone.clone() }),
+            None => self.debrief_of(summary.clone()),
+        }
     }
 
     fn screen(&self) -> Screen<'_> {
@@ -445,6 +516,7 @@ impl Console {
             recording: &self.session.recording_label,
             pace: Pace { warp, reading: self.meter.reading(self.pacer.warp(), self.pacer.paused()) },
             theme: self.theme,
+            debrief: self.debrief.as_ref(),
         }
     }
 

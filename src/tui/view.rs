@@ -69,6 +69,8 @@ pub struct Screen<'a> {
     pub recording: &'a str,
     pub pace: Pace,
     pub theme: Theme,
+    /// The flight against the law alone, once a drill or a campaign case has ended.
+    pub debrief: Option<&'a crate::session::Debrief>,
 }
 
 pub fn draw(frame: &mut Frame, screen: &Screen) {
@@ -799,6 +801,7 @@ fn never_settled(name: &str, settled: Option<f64>, end: f64, threshold: f64, uni
 
 fn draw_outcome(frame: &mut Frame, s: &Screen) {
     let summary = s.sim.summary();
+    let debrief = s.debrief.map(crate::session::Debrief::lines).unwrap_or_default();
     let time = |t: Option<f64>| t.map_or_else(|| "never".to_string(), |t| format!("{t:.2} s"));
     let verdict = if summary.criteria_met { "criteria MET" } else { "criteria NOT MET" };
     let verdict_style = if summary.criteria_met { s.theme.fg(Color::Green) } else { s.theme.fg(Color::Red) }
@@ -848,6 +851,7 @@ fn draw_outcome(frame: &mut Frame, s: &Screen) {
     if let Some(error) = &summary.error {
         lines.push(Line::from(Span::styled(format!(" {error}"), s.theme.fg(Color::Red))));
     }
+    lines.extend(debrief.into_iter().map(Line::from));
     lines.push(Line::from(Span::styled(
         " q: quit   R: restart   b: back 10 s",
         Style::default().add_modifier(Modifier::DIM),
