@@ -34,7 +34,12 @@ fn fly(scenario: &Scenario, record_to: Option<&std::path::Path>) -> (f64, u64, u
             sim.run(&mut counter);
         }
         Some(path) => {
-            let target = RerunTarget { path: Some(path.to_path_buf()), connect_url: None, exclusive: false };
+            let target = RerunTarget {
+                path: Some(path.to_path_buf()),
+                connect_url: None,
+                exclusive: false,
+                rewindable: false,
+            };
             let mut recorder = RerunRecorder::start(scenario, &target).unwrap();
             sim.run(&mut (&mut counter, &mut recorder));
             recorder.finish(&sim.summary()).unwrap();
@@ -111,7 +116,8 @@ fn recorded_flight(
     scenario: &Scenario,
     path: &std::path::Path,
 ) -> (Box<dyn Recorder>, descent::sim::Summary) {
-    let target = RerunTarget { path: Some(path.to_path_buf()), connect_url: None, exclusive: false };
+    let target =
+        RerunTarget { path: Some(path.to_path_buf()), connect_url: None, exclusive: false, rewindable: true };
     let mut recorder: Box<dyn Recorder> = Box::new(RerunRecorder::start(scenario, &target).unwrap());
     let mut sim = Sim::new(scenario.clone());
     sim.run(&mut recorder);
@@ -169,7 +175,12 @@ fn rewinds() {
         let recorded = console_rewinds(
             &scenario,
             || {
-                let target = RerunTarget { path: Some(file.clone()), connect_url: None, exclusive: false };
+                let target = RerunTarget {
+                    path: Some(file.clone()),
+                    connect_url: None,
+                    exclusive: false,
+                    rewindable: true,
+                };
                 vec![Box::new(RerunRecorder::start(&scenario, &target).unwrap()) as Box<dyn Recorder>]
             },
             9,

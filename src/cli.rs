@@ -259,6 +259,8 @@ impl From<&RecordArgs> for RecordOptions {
             no_record: args.no_record,
             connect: args.connect.clone(),
             spawn: args.spawn,
+            // Only the console rewinds; it says so itself.
+            rewindable: false,
         }
     }
 }

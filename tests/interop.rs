@@ -242,7 +242,12 @@ fn rewound_flight(dir: &Path, apart: bool) -> Vec<u8> {
     use descent::session::{Flight, Interrupt};
     use descent::sim::Command;
     let scenario = descent::scenario::load("bakry2022", &[]).unwrap();
-    let target = RerunTarget { path: Some(dir.join("run.rrd")), connect_url: None, exclusive: false };
+    let target = RerunTarget {
+        path: Some(dir.join("run.rrd")),
+        connect_url: None,
+        exclusive: false,
+        rewindable: true,
+    };
     let recorder = RerunRecorder::start(&scenario, &target).unwrap();
     let recorder: Box<dyn Recorder> = if apart { Box::new(recorder) } else { Box::new(KeepsBoth(recorder)) };
     let never = Interrupt::never();

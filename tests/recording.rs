@@ -59,7 +59,8 @@ fn read_scalars(path: &Path) -> (Rows, Vec<String>) {
 fn record(sets: &[&str], path: &Path) -> (MemoryRecorder, Summary) {
     let overrides: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
     let scenario = load("bakry2022", &overrides).unwrap();
-    let target = RerunTarget { path: Some(path.to_path_buf()), connect_url: None, exclusive: false };
+    let target =
+        RerunTarget { path: Some(path.to_path_buf()), connect_url: None, exclusive: false, rewindable: true };
     let mut recorder = RerunRecorder::start(&scenario, &target).unwrap();
     let mut memory = MemoryRecorder::default();
     let mut sim = Sim::new(scenario);
@@ -126,7 +127,12 @@ fn a_recording_reads_back_with_the_sdk_decoder_bit_exact() {
 #[test]
 fn an_unwritable_recording_path_is_an_error_before_the_run() {
     let scenario = load("bakry2022", &[]).unwrap();
-    let target = RerunTarget { path: Some("/proc/nope/run.rrd".into()), connect_url: None, exclusive: false };
+    let target = RerunTarget {
+        path: Some("/proc/nope/run.rrd".into()),
+        connect_url: None,
+        exclusive: false,
+        rewindable: true,
+    };
     let error = RerunRecorder::start(&scenario, &target).err().expect("must fail");
     assert!(error.to_string().contains("/proc/nope"), "{error}");
 }
@@ -296,7 +302,8 @@ fn every_operator_command_is_in_the_event_log_at_its_time() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("commands.rrd");
     let scenario = load("bakry2022", &[Override::parse("end.max_time_s=12").unwrap()]).unwrap();
-    let target = RerunTarget { path: Some(path.clone()), connect_url: None, exclusive: false };
+    let target =
+        RerunTarget { path: Some(path.clone()), connect_url: None, exclusive: false, rewindable: true };
     let mut recorder = RerunRecorder::start(&scenario, &target).unwrap();
     let mut sim = Sim::new(scenario);
     let set = Command::Set { key: KeyPath::parse("control.a_alpha").unwrap(), value: 8.0.into() };
@@ -338,7 +345,8 @@ type Script = [(f64, Command)];
 /// commands, then on to `until_s`. Returns the flight (not finished) and the memory.
 fn fly_script(path: &Path, script: &Script, until_s: f64) -> descent::session::Flight {
     let scenario = load("bakry2022", &[]).unwrap();
-    let target = RerunTarget { path: Some(path.to_path_buf()), connect_url: None, exclusive: false };
+    let target =
+        RerunTarget { path: Some(path.to_path_buf()), connect_url: None, exclusive: false, rewindable: true };
     let recorder: Box<dyn Recorder> = Box::new(RerunRecorder::start(&scenario, &target).unwrap());
     let mut flight = descent::session::Flight::new(scenario, (), vec![recorder]);
     fly_on(&mut flight, script, until_s);

@@ -100,7 +100,7 @@ impl RerunRecorder {
             documents: Vec::new(),
             rewriting: None,
             rewrite_errors: SinkHealth::default(),
-            keeping: true,
+            keeping: target.rewindable,
             keep_at_most_rows: KEEP_AT_MOST_ROWS,
             error: None,
             last_flush: std::time::Instant::now(),
@@ -446,7 +446,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("long.rrd");
         let scenario = crate::scenario::load("bakry2022", &[]).unwrap();
-        let target = RerunTarget { path: Some(path.clone()), ..RerunTarget::default() };
+        let target = RerunTarget { path: Some(path.clone()), rewindable: true, ..RerunTarget::default() };
         let mut recorder = RerunRecorder::start(&scenario, &target).unwrap();
         recorder.keep_at_most_rows = 50;
         let mut sim = crate::sim::Sim::new(scenario);

@@ -25,6 +25,9 @@ pub struct RerunTarget {
     /// Create the file only if it does not exist yet (default names: two runs started in
     /// the same second must not write one file); otherwise an existing file is replaced.
     pub exclusive: bool,
+    /// The flight may be rewound (the console): the recorder keeps what it logged so a
+    /// rewind can set the abandoned branch apart. Other runs keep nothing once it is sent.
+    pub rewindable: bool,
 }
 
 /// Why a recording could not start or finish.

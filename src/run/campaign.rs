@@ -273,7 +273,12 @@ fn record_worst(
 #[cfg(feature = "rerun")]
 fn record_one(scenario: Scenario, path: &Path) -> Result<(), Failure> {
     use crate::record::rerun::{RerunRecorder, RerunTarget};
-    let target = RerunTarget { path: Some(path.to_path_buf()), connect_url: None, exclusive: false };
+    let target = RerunTarget {
+        path: Some(path.to_path_buf()),
+        connect_url: None,
+        exclusive: false,
+        rewindable: false,
+    };
     let recorder = RerunRecorder::start(&scenario, &target).map_err(Failure::setup)?;
     let finished = fly(scenario, vec![Box::new(recorder)], &Interrupt::never());
     finished.output_error.map_or(Ok(()), |e| Err(Failure::running(anyhow::Error::new(e))))

@@ -17,6 +17,8 @@ pub struct RecordOptions {
     /// Start the Rerun viewer (`rerun` on PATH) and stream to it live; the file is still
     /// written unless `no_record`.
     pub spawn: bool,
+    /// The console's flights can be rewound: their recording keeps what it logged.
+    pub rewindable: bool,
 }
 
 /// The outputs of a run.

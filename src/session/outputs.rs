@@ -177,8 +177,12 @@ fn open_recording(
         let folder = Path::new(RECORDINGS_FOLDER);
         let mut result = Err(RerunError::Exists { path: folder.to_path_buf() });
         for path in default_candidates(&scenario.name, folder, "rrd") {
-            let target =
-                RerunTarget { path: Some(path.clone()), connect_url: connect_url.clone(), exclusive: true };
+            let target = RerunTarget {
+                path: Some(path.clone()),
+                connect_url: connect_url.clone(),
+                exclusive: true,
+                rewindable: args.rewindable,
+            };
             result = RerunRecorder::start(scenario, &target).map(|r| (r, Some(path)));
             if !matches!(result, Err(RerunError::Exists { .. })) {
                 break;
@@ -186,7 +190,8 @@ fn open_recording(
         }
         result
     } else {
-        let target = RerunTarget { path: path.clone(), connect_url, exclusive: false };
+        let target =
+            RerunTarget { path: path.clone(), connect_url, exclusive: false, rewindable: args.rewindable };
         RerunRecorder::start(scenario, &target).map(|r| (r, path))
     };
     let (recorder, path) = started.map_err(Failure::setup)?;

@@ -122,6 +122,10 @@ impl Session {
     ) -> Result<Self, Failure> {
         let faults = if options.drill { Faults::Hidden } else { Faults::Shown };
         let shown = if options.drill { scenario.drill_view() } else { scenario.clone() };
+        // A console flight can be rewound: its recording keeps what it logged.
+        let mut output = output.clone();
+        output.recording.rewindable = true;
+        let output = &output;
         let outputs = outputs::open(&shown, output, RecordByDefault::Yes)?;
         let journal_path = match &outputs.recording_path {
             Some(path) => path.with_extension("journal.toml"),
