@@ -8,8 +8,8 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use descent::scenario::load;
-use descent::sim::Sim;
+use descent_scenario::load;
+use descent::session::Sim;
 use descent::tui::app::{App, Window};
 use descent::tui::history::History;
 use descent::tui::view::{self, Pace, Screen, Theme};
@@ -24,7 +24,7 @@ fn frame_benchmarks(c: &mut Criterion) {
         let mut sim = Sim::new(load("bakry2022", &[]).unwrap());
         let mut flight = History::default();
         if until_s.is_finite() {
-            sim.advance_to(descent::integrate::ticks(until_s), &mut flight);
+            sim.advance_to(descent_core::integrate::ticks(until_s), &mut flight);
         } else {
             sim.run(&mut flight);
         }
@@ -55,7 +55,7 @@ fn rewind_benchmark(c: &mut Criterion) {
     use descent::session::{Flight, Interrupt};
     let mut flight = Flight::new(load("bakry2022", &[]).unwrap(), History::default(), Vec::new());
     flight.run_to_end(&Interrupt::never()).unwrap();
-    let back_to_ns = flight.sim().t_ns() - descent::integrate::ticks(10.0);
+    let back_to_ns = flight.sim().t_ns() - descent_core::integrate::ticks(10.0);
     let mut group = c.benchmark_group("console_rewind");
     group.sample_size(20);
     group.bench_function("whole_flight_back_10s", |b| {

@@ -10,8 +10,8 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use descent::scenario::{Override, Scenario, load};
-use descent::sim::Sim;
+use descent_scenario::{Override, Scenario, load};
+use descent::session::Sim;
 
 #[path = "support/tight_loop.rs"]
 mod tight_loop;

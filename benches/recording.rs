@@ -14,10 +14,10 @@
 
 use std::time::Instant;
 
-use descent::record::Recorder;
-use descent::record::rerun::{RerunRecorder, RerunTarget};
-use descent::scenario::{Override, Scenario, load};
-use descent::sim::Sim;
+use descent_record::Recorder;
+use descent_record::rerun::{RerunRecorder, RerunTarget};
+use descent_scenario::{Override, Scenario, load};
+use descent::session::Sim;
 
 fn scenario(sets: &[&str]) -> Scenario {
     let overrides: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
@@ -53,8 +53,8 @@ fn fly(scenario: &Scenario, record_to: Option<&std::path::Path>) -> (f64, u64, u
 /// Counts samples (costs nothing measurable next to the run).
 struct SampleCounter(u64);
 
-impl descent::sim::Observer for SampleCounter {
-    fn sample(&mut self, _: &descent::sim::Sample) {
+impl descent_core::sim::Observer for SampleCounter {
+    fn sample(&mut self, _: &descent_core::sim::Sample) {
         self.0 += 1;
     }
 }
@@ -115,7 +115,7 @@ fn median(mut values: Vec<f64>) -> f64 {
 fn recorded_flight(
     scenario: &Scenario,
     path: &std::path::Path,
-) -> (Box<dyn Recorder>, descent::sim::Summary) {
+) -> (Box<dyn Recorder>, descent_core::sim::Summary) {
     let target =
         RerunTarget { path: Some(path.to_path_buf()), connect_url: None, exclusive: false, rewindable: true };
     let mut recorder: Box<dyn Recorder> = Box::new(RerunRecorder::start(scenario, &target).unwrap());
@@ -128,7 +128,7 @@ fn recorded_flight(
 fn end_and_back(scenario: &Scenario) -> (i64, i64) {
     let mut sim = Sim::new(scenario.clone());
     sim.run(&mut ());
-    (sim.t_ns(), sim.t_ns() - descent::integrate::ticks(10.0))
+    (sim.t_ns(), sim.t_ns() - descent_core::integrate::ticks(10.0))
 }
 
 /// The console's rewind, `Flight::rewind` with the console's history as the view, median
@@ -141,7 +141,7 @@ fn console_rewinds(scenario: &Scenario, recorders: impl Fn() -> Vec<Box<dyn Reco
     let times = (0..n)
         .map(|_| {
             flight.run_to_end(&never).unwrap();
-            let back_to_ns = flight.sim().t_ns() - descent::integrate::ticks(10.0);
+            let back_to_ns = flight.sim().t_ns() - descent_core::integrate::ticks(10.0);
             let start = Instant::now();
             flight.rewind(back_to_ns, History::default()).unwrap();
             start.elapsed().as_secs_f64()

@@ -4,8 +4,8 @@
 
 use std::time::Instant;
 
-use descent::scenario::{Override, load};
-use descent::sim::Sim;
+use descent_scenario::{Override, load};
+use descent::session::Sim;
 
 fn main() {
     let mut sets = vec!["thrusters.mode=ideal".to_string()];
@@ -25,12 +25,13 @@ fn main() {
 }
 
 #[allow(dead_code)]
-fn physics_only(scenario: &descent::scenario::Scenario) -> f64 {
-    use descent::integrate::OdeState;
-    let physics = descent::sim::Physics::new(scenario, scenario.control.mode);
+fn physics_only(scenario: &descent_scenario::Scenario) -> f64 {
+    use descent_core::integrate::OdeState;
+    let c = &scenario.config;
+    let physics = descent_core::motion::Physics::new(&c.model, &c.thrusters, &c.control, c.control.mode);
     let mut best = f64::INFINITY;
     for _ in 0..40 {
-        let mut x = scenario.entry;
+        let mut x = c.entry;
         let mut steps = 0u64;
         let start = Instant::now();
         while x.altitude_m > 10_000.0 {

@@ -67,7 +67,7 @@ fn console(args: &RunArgs) -> Result<Outcome, Failure> {
             (scenario, Some(replayer))
         }
         None => {
-            let name = args.scenario.as_deref().unwrap_or(crate::scenario::builtin::DEFAULT);
+            let name = args.scenario.as_deref().unwrap_or(descent_scenario::builtin::DEFAULT);
             let mut scenario = load_scenario(name, &args.set)?;
             if let Some(index) = args.run_index {
                 let tell = match (args.output.quiet, args.drill) {
@@ -83,7 +83,7 @@ fn console(args: &RunArgs) -> Result<Outcome, Failure> {
     if args.drill && scenario.case.is_none() && !scenario.has_jet_faults() {
         return Err(Failure::setup(anyhow::anyhow!(
             "--drill hides jet faults, and `{}` schedules none: fly a campaign case (--seed S --run-index K) or a scenario with jet-fault events",
-            scenario.name
+            scenario.config.name
         )));
     }
     if !std::io::stdout().is_terminal() {

@@ -7,9 +7,9 @@
 
 use std::path::Path;
 
-use descent::scenario::{Origin, Source, from_source};
+use descent_scenario::{Origin, Source, from_source};
 use descent::session::{Flight, Interrupt};
-use descent::sim::journal::{Journal, Replayer};
+use descent_scenario::journal::Journal;
 use proptest::prelude::*;
 
 const BAKRY: &str = include_str!("../scenarios/bakry2022.toml");
@@ -114,7 +114,7 @@ fn apply(text: &str, mutation: &Mutation) -> String {
 /// when it loads, flies its first seconds: neither may panic.
 fn load_and_fly(text: &str) {
     let source = Source { origin: Origin::Builtin("bakry2022"), text: text.to_string() };
-    let overrides = [descent::scenario::Override::parse("end.max_time_s=2").expect("an override")];
+    let overrides = [descent_scenario::Override::parse("end.max_time_s=2").expect("an override")];
     if let Ok(scenario) = from_source(source, &overrides) {
         let mut flight = Flight::new(scenario, (), Vec::new());
         let _ended = flight.run_to_end(&Interrupt::never());
@@ -125,9 +125,9 @@ fn load_and_fly(text: &str) {
 /// Parses `text` as a journal and, when it parses, replays it for a few seconds.
 fn replay(text: &str) {
     let Ok(journal) = Journal::from_toml(text) else { return };
-    let (Ok(overrides), Ok(replayer)) = (journal.parsed_overrides(), Replayer::new(&journal)) else { return };
+    let (Ok(overrides), Ok(replayer)) = (journal.parsed_overrides(), journal.replayer()) else { return };
     let mut overrides = overrides;
-    overrides.push(descent::scenario::Override::parse("end.max_time_s=12").expect("an override"));
+    overrides.push(descent_scenario::Override::parse("end.max_time_s=12").expect("an override"));
     if let Ok(scenario) = from_source(journal.source(), &overrides) {
         let mut flight = Flight::new(scenario, (), Vec::new()).replaying(replayer);
         let _journal_may_not_fit = flight.run_to_end(&Interrupt::never());
@@ -149,7 +149,7 @@ proptest! {
         let text = mutations.iter().fold(DISPERSED.to_string(), |t, m| apply(&t, m));
         let source = Source { origin: Origin::Builtin("bakry2022-dispersed"), text };
         if let Ok(scenario) = from_source(source, &[]) {
-            let dispersions = descent::scenario::dispersion::Dispersions::parse(&scenario)
+            let dispersions = descent_scenario::dispersion::Dispersions::parse(&scenario)
                 .expect("a scenario that loads has valid dispersions");
             for index in 0..4 {
                 let draw = dispersions.draw(7, index).expect("a valid dispersion can be drawn");

@@ -204,28 +204,28 @@ fn spawn_starts_the_viewer_and_the_flight_ends_normally() {
 
 /// The rewound flight's recording as a recorder that ignores the rewind would leave it
 /// (the abandoned branch and the final flight on the same entities after the rewind).
-struct KeepsBoth(descent::record::rerun::RerunRecorder);
+struct KeepsBoth(descent_record::rerun::RerunRecorder);
 
-impl descent::sim::Observer for KeepsBoth {
-    fn sample(&mut self, sample: &descent::sim::Sample) {
+impl descent_core::sim::Observer for KeepsBoth {
+    fn sample(&mut self, sample: &descent_core::sim::Sample) {
         self.0.sample(sample)
     }
-    fn jet_edge(&mut self, edge: &descent::sim::JetEdge) {
+    fn jet_edge(&mut self, edge: &descent_core::sim::JetEdge) {
         self.0.jet_edge(edge)
     }
-    fn firing(&mut self, firing: &descent::sim::Firing) {
+    fn firing(&mut self, firing: &descent_core::sim::Firing) {
         self.0.firing(firing)
     }
-    fn log(&mut self, entry: &descent::sim::LogEntry) {
+    fn log(&mut self, entry: &descent_core::sim::LogEntry) {
         self.0.log(entry)
     }
-    fn command(&mut self, t_ns: i64, command: &descent::sim::Command) {
+    fn command(&mut self, t_ns: i64, command: &descent_core::sim::Command) {
         self.0.command(t_ns, command)
     }
 }
 
-impl descent::record::Recorder for KeepsBoth {
-    fn finish(&mut self, summary: &descent::sim::Summary) -> std::io::Result<()> {
+impl descent_record::Recorder for KeepsBoth {
+    fn finish(&mut self, summary: &descent_core::sim::Summary) -> std::io::Result<()> {
         self.0.finish(summary)
     }
 }
@@ -235,13 +235,13 @@ impl descent::record::Recorder for KeepsBoth {
 /// as `KeepsBoth` leaves it); `run.csv` is the final flight's (a straight flight of its
 /// commands) and the summary JSON the rewound flight's.
 fn rewound_flight(dir: &Path, apart: bool) -> Vec<u8> {
-    use descent::control::ControlMode;
-    use descent::integrate::ticks;
-    use descent::record::Recorder;
-    use descent::record::rerun::{RerunRecorder, RerunTarget};
+    use descent_core::control::ControlMode;
+    use descent_core::integrate::ticks;
+    use descent_record::Recorder;
+    use descent_record::rerun::{RerunRecorder, RerunTarget};
     use descent::session::{Flight, Interrupt};
-    use descent::sim::Command;
-    let scenario = descent::scenario::load("bakry2022", &[]).unwrap();
+    use descent_core::sim::Command;
+    let scenario = descent_scenario::load("bakry2022", &[]).unwrap();
     let target = RerunTarget {
         path: Some(dir.join("run.rrd")),
         connect_url: None,
@@ -260,7 +260,7 @@ fn rewound_flight(dir: &Path, apart: bool) -> Vec<u8> {
     flight.advance_to(ticks(50.0), &never).unwrap();
     let summary = flight.finish().summary;
 
-    let csv = descent::record::CsvRecorder::create(&dir.join("run.csv"), scenario.attitude.model).unwrap();
+    let csv = descent_record::CsvRecorder::create(&dir.join("run.csv"), scenario.attitude.model).unwrap();
     let mut straight = Flight::new(scenario, (), vec![Box::new(csv) as Box<dyn Recorder>]);
     straight.advance_to(ticks(25.0), &never).unwrap();
     straight.apply(Command::SetControl(ControlMode::Off)).unwrap();

@@ -810,12 +810,12 @@ fn layer_table_places_each_module_once() {
 #[test]
 fn finds_an_upward_use() {
     let analysis =
-        analyse(&[("src/model/mod.rs", "use crate::sim::Sim;\n"), ("src/sim/mod.rs", "pub struct Sim;\n")]);
+        analyse(&[("src/model/mod.rs", "use descent::session::Sim;\n"), ("src/sim/mod.rs", "pub struct Sim;\n")]);
     assert!(has_edge(&analysis, "src/model/mod.rs", "src/sim/mod.rs"));
     assert_eq!(
         analysis.violations,
         [
-            "upward import: src/model/mod.rs (model, layer 1) -> src/sim/mod.rs (sim, layer 4) via `crate::sim::Sim`"
+            "upward import: src/model/mod.rs (model, layer 1) -> src/sim/mod.rs (sim, layer 4) via `descent_core::sim::Sim`"
         ]
     );
 }
@@ -868,7 +868,7 @@ fn finds_grouped_and_multi_line_use_edges() {
     }
     assert!(!has_edge(&analysis, "src/sim/mod.rs", "src/control/mod.rs"));
     let vias = &analysis.edges[&("src/sim/mod.rs".to_string(), "src/model/mod.rs".to_string())];
-    assert_eq!(vias, &["crate::model", "crate::model::State"]);
+    assert_eq!(vias, &["descent_core::model", "descent_core::model::State"]);
 }
 
 #[test]
@@ -908,7 +908,7 @@ fn reports_an_unplaced_module_once() {
     let analysis = analyse(&[
         ("src/lib.rs", "pub mod foo;\n"),
         ("src/foo/mod.rs", "mod bar;\n"),
-        ("src/foo/bar.rs", "use crate::model::State;\n"),
+        ("src/foo/bar.rs", "use descent_core::model::State;\n"),
         ("src/model/mod.rs", ""),
     ]);
     assert_eq!(analysis.violations, ["unplaced module: src/foo (not in the layer table)"]);
@@ -940,10 +940,10 @@ fn ignores_test_code() {
     let analysis = analyse(&[
         (
             "src/model/mod.rs",
-            "#[cfg(test)]\nmod tests;\n\n#[cfg(test)]\n#[allow(dead_code)]\nfn helper() { crate::sim::x(); }\n\n\
-             #[cfg(test)]\nmod inline {\n    use crate::sim::Sim;\n    fn t() { crate::run::y() }\n}\n",
+            "#[cfg(test)]\nmod tests;\n\n#[cfg(test)]\n#[allow(dead_code)]\nfn helper() { descent_core::sim::x(); }\n\n\
+             #[cfg(test)]\nmod inline {\n    use descent::session::Sim;\n    fn t() { crate::run::y() }\n}\n",
         ),
-        ("src/model/tests.rs", "use crate::sim::Sim;\n"),
+        ("src/model/tests.rs", "use descent::session::Sim;\n"),
         ("src/sim/mod.rs", "pub struct Sim;\n"),
         ("src/run/mod.rs", "pub fn y() {}\n"),
     ]);

@@ -8,15 +8,16 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use descent::control::{ControlMode, JetFault, JetId};
-use descent::integrate::ticks;
-use descent::record::rerun::{
+use descent_core::control::{ControlMode, JetFault, JetId};
+use descent_core::integrate::ticks;
+use descent_record::rerun::{
     ALPHA_LIMIT, MARKS, OMEGA_X_LIMIT, REWIND_ROOT, REWINDS, RerunRecorder, RerunTarget, STEP_TIMELINE,
     TIMELINE, jet_entity,
 };
-use descent::record::{MemoryRecorder, Recorder};
-use descent::scenario::{KeyPath, Override, load};
-use descent::sim::{Command, Sim, Summary};
+use descent_record::{MemoryRecorder, Recorder};
+use descent_scenario::{KeyPath, Override, load};
+use descent::session::Sim;
+use descent_core::sim::{Command, Summary};
 use rerun::blueprint::components::{QueryExpression, TimeRange, ViewClass, VisibleTimeRange};
 use rerun::external::re_log_encoding::DecoderApp;
 use rerun::external::re_sdk_types::blueprint::archetypes::{
@@ -77,7 +78,7 @@ fn a_recording_reads_back_with_the_sdk_decoder_bit_exact() {
     let path = dir.path().join("new/folder/run.rrd");
     // More than one batch of samples (2048) so several chunks per entity are read back.
     let (memory, summary) = record(&["end.max_time_s=300", "output.sample_every_s=0.05"], &path);
-    assert_eq!(summary.end_reason, descent::sim::RunEnd::Parachute);
+    assert_eq!(summary.end_reason, descent_core::sim::RunEnd::Parachute);
     let (rows, statics) = read_scalars(&path);
 
     for entity in ["/scenario", "/summary", "/world/capsule/body"] {
@@ -96,7 +97,7 @@ fn a_recording_reads_back_with_the_sdk_decoder_bit_exact() {
         let series = &rows[entity];
         assert_eq!(series.len(), memory.samples.len(), "{entity}: one row per sample");
     }
-    let check = |entity: &str, value: &dyn Fn(&descent::sim::Sample) -> f64| {
+    let check = |entity: &str, value: &dyn Fn(&descent_core::sim::Sample) -> f64| {
         for (sample, (t_ns, values)) in memory.samples.iter().zip(&rows[entity]) {
             assert_eq!(*t_ns, sample.t_ns, "{entity}: time");
             assert_eq!(values.as_slice(), &[value(sample)], "{entity} at {t_ns} ns");
@@ -108,7 +109,7 @@ fn a_recording_reads_back_with_the_sdk_decoder_bit_exact() {
     check("/attitude/alpha_avg_rad", &|s| s.alpha_avg_rad.expect("the Bellman law has gains"));
 
     // Every jet edge, at its exact tick; one firing row per commanded firing.
-    for jet in descent::control::JetId::ALL {
+    for jet in descent_core::control::JetId::ALL {
         let edges: Vec<(i64, Vec<f64>)> = memory
             .edges
             .iter()
@@ -484,7 +485,7 @@ fn a_rewind_that_cannot_rewrite_the_recording_fails_the_flight() {
     flight.rewind(ticks(5.0), ()).unwrap();
     fly_on(&mut flight, &[], 8.0);
     let finished = flight.finish();
-    assert_eq!(finished.summary.end_reason, descent::sim::RunEnd::Failed);
+    assert_eq!(finished.summary.end_reason, descent_core::sim::RunEnd::Failed);
     let error = finished.summary.error.unwrap_or_default();
     assert!(error.contains(&folder.display().to_string()) && error.contains("File exists"), "{error}");
     assert!(flight.sim().time_s() < 5.1, "stopped where the error was seen: {}", flight.sim().time_s());

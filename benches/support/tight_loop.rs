@@ -2,7 +2,7 @@
 //! framework, no allocation) that the engine's speed is measured against: shared by the
 //! `engine` bench and the `tight_loop` example.
 
-use descent::model::AtmosphereTable;
+use descent_scenario::table::read_table;
 
 /// The baseline: docs/model.md sections 2–6 written out inline, ending at 10 km.
 pub struct TightLoop {
@@ -24,7 +24,7 @@ impl TightLoop {
         }
         let slope = (0..h.len() - 1).map(|i| (ln[i + 1] - ln[i]) / (h[i + 1] - h[i])).collect();
         // Sanity: the same table the engine reads.
-        assert!(AtmosphereTable::from_csv(text).is_ok());
+        assert!(read_table(text).is_ok());
         Self { altitudes_m0: h[0], spacing_m: h[1] - h[0], ln_density: ln, slope }
     }
 

@@ -13,14 +13,14 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 use super::campaign_report::{self, CampaignId, InvalidDraw, Limits, RowOutcome, RunRow};
-use crate::control::{JetFault, JetId};
-use crate::record::{CsvTable, Recorder, shortest};
-use crate::scenario::Scenario;
-use crate::scenario::dispersion::{DispersionError, Dispersions, Draw};
+use descent_core::control::{JetFault, JetId};
+use descent_record::{CsvTable, Recorder, shortest};
+use descent_scenario::Scenario;
+use descent_scenario::dispersion::{DispersionError, Dispersions, Draw};
 use crate::session::options::CampaignOptions;
 use crate::session::outputs::{RECORDINGS_FOLDER, default_recording_path};
 use crate::session::{Failure, Finished, Flight, Interrupt, Outcome, interrupt, print, say};
-use crate::sim::{RunEnd, Summary};
+use descent_core::sim::{RunEnd, Summary};
 
 /// One run of a campaign.
 #[derive(Clone, Debug)]
@@ -67,7 +67,7 @@ pub enum CaseError {
     #[error(transparent)]
     Draw(#[from] DispersionError),
     #[error(transparent)]
-    Scenario(#[from] crate::scenario::ScenarioError),
+    Scenario(#[from] descent_scenario::ScenarioError),
 }
 
 /// The scenario of run `index` (what `descent sim --run-index K --seed S` flies).
@@ -100,7 +100,7 @@ fn run_one(base: &Scenario, dispersions: &Dispersions, seed: u64, index: u64) ->
             let draw = dispersions.draw(seed, index).unwrap_or(Draw {
                 run_index: index,
                 master_seed: seed,
-                seed: crate::scenario::dispersion::run_seed(seed, index),
+                seed: descent_scenario::dispersion::run_seed(seed, index),
                 values: Vec::new(),
                 failures: Vec::new(),
             });
@@ -112,7 +112,7 @@ fn run_one(base: &Scenario, dispersions: &Dispersions, seed: u64, index: u64) ->
 pub fn run(base: Scenario, campaign: &CampaignOptions) -> Result<Outcome, Failure> {
     let dispersions = Dispersions::parse(&base).map_err(Failure::setup)?;
     if dispersions.is_empty() && !campaign.quiet {
-        say(&format!("{} has no [dispersions]: every run is the nominal flight", base.name));
+        say(&format!("{} has no [dispersions]: every run is the nominal flight", base.config.name));
     }
     crate::session::options::check_pass_rate(campaign.min_pass_rate).map_err(Failure::setup)?;
     if campaign.runs == 0 {
@@ -219,15 +219,15 @@ pub fn report(
 /// What names this campaign in its summaries and in every CSV row.
 fn campaign_id(base: &Scenario, dispersions: &Dispersions, campaign: &CampaignOptions) -> CampaignId {
     CampaignId {
-        name: base.name.clone(),
+        name: base.config.name.clone(),
         argument: scenario_argument(base),
         seed: campaign.seed,
         planned_runs: campaign.runs,
         dispersed_keys: dispersions.keys.len(),
         jets_with_failures: dispersions.jets.len(),
         limits: Limits {
-            alpha_max_rad: base.criteria.alpha_max_rad,
-            omega_x_max_rad_s: base.criteria.omega_x_max_rad_s,
+            alpha_max_rad: base.config.criteria.alpha_max_rad,
+            omega_x_max_rad_s: base.config.criteria.omega_x_max_rad_s,
         },
     }
 }
@@ -235,8 +235,8 @@ fn campaign_id(base: &Scenario, dispersions: &Dispersions, campaign: &CampaignOp
 /// The scenario as `descent sim` takes it: the argument and its `--set`s.
 fn scenario_argument(base: &Scenario) -> String {
     let mut argument = match &base.source.origin {
-        crate::scenario::Origin::Builtin(name) => name.to_string(),
-        crate::scenario::Origin::File(path) => path.display().to_string(),
+        descent_scenario::Origin::Builtin(name) => name.to_string(),
+        descent_scenario::Origin::File(path) => path.display().to_string(),
     };
     for o in &base.overrides {
         argument += &format!(" --set {}", o.text);
@@ -260,7 +260,7 @@ fn record_worst(
     for r in worst.into_iter().take(campaign.record_worst) {
         let (_, scenario) = run_scenario(base, dispersions, campaign.seed, r.draw.run_index)
             .map_err(|e| Failure::running(anyhow::anyhow!(e)))?;
-        let name = format!("{}-run{}", base.name, r.draw.run_index);
+        let name = format!("{}-run{}", base.config.name, r.draw.run_index);
         let path = default_recording_path(&name, Path::new(RECORDINGS_FOLDER));
         record_one(scenario, &path)?;
         if !campaign.quiet {
@@ -272,7 +272,7 @@ fn record_worst(
 
 #[cfg(feature = "rerun")]
 fn record_one(scenario: Scenario, path: &Path) -> Result<(), Failure> {
-    use crate::record::rerun::{RerunRecorder, RerunTarget};
+    use descent_record::rerun::{RerunRecorder, RerunTarget};
     let target = RerunTarget {
         path: Some(path.to_path_buf()),
         connect_url: None,

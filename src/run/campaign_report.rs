@@ -8,9 +8,9 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
-use crate::analysis::stats::{Z_95, percentile, wilson_interval};
-use crate::control::{JetFault, JetId};
-use crate::sim::RunEnd;
+use descent_core::analysis::stats::{Z_95, percentile, wilson_interval};
+use descent_core::control::{JetFault, JetId};
+use descent_core::sim::RunEnd;
 
 /// What a run ended with, as the campaign keeps it.
 #[derive(Clone, Debug, PartialEq, Serialize)]

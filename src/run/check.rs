@@ -3,19 +3,19 @@
 
 use std::fmt::Write;
 
-use crate::analysis;
-use crate::control::{ControlMode, LawKind};
-use crate::integrate::{Method, seconds};
-use crate::scenario::{Faults, Scenario};
-use crate::sim::NO_GAINS;
+use descent_core::analysis;
+use descent_core::control::{ControlMode, LawKind};
+use descent_core::integrate::{Method, seconds};
+use descent_scenario::{Faults, Scenario};
+use descent_core::sim::NO_GAINS;
 
 pub fn describe(s: &Scenario) -> String {
     let mut out = String::new();
-    let m = &s.model;
+    let m = &s.config.model;
     let a = &m.amplitudes;
-    let h = seconds(s.integrator.step_ns);
+    let h = seconds(s.config.integrator.step_ns);
     let eps = m.epsilon;
-    let _ = writeln!(out, "scenario {} ({}): OK", s.name, s.source.label());
+    let _ = writeln!(out, "scenario {} ({}): OK", s.config.name, s.source.label());
     if !s.description.is_empty() {
         let _ = writeln!(out, "  {}", s.description);
     }
@@ -26,7 +26,7 @@ pub fn describe(s: &Scenario) -> String {
     let _ = writeln!(out, "  m_A   = {:.6}   theta1 = {:+.6} rad", a.m_a, a.theta1_rad);
     let _ = writeln!(out, "  m_xA  = {:.6}   theta2 = {:+.6} rad", a.m_xa, a.theta2_rad);
     let _ = writeln!(out, "  I_x/I = {:.6}   epsilon = {eps}", m.vehicle.inertia_ratio());
-    let entry_env = m.environment(&s.entry);
+    let entry_env = m.environment(&s.config.entry);
     let _ = writeln!(
         out,
         "  at entry: q = {:.4} Pa, omega = {:.6} rad/s, k_alpha = {:.5}, k_omega = {:.3e} (bound {})",
@@ -34,16 +34,16 @@ pub fn describe(s: &Scenario) -> String {
         entry_env.precession_rad_s,
         entry_env.k_alpha,
         entry_env.k_omega,
-        s.k_alpha_bound
+        s.config.k_alpha_bound
     );
     describe_rigid_body(&mut out, s, entry_env.precession_rad_s);
     describe_law(&mut out, s, h);
-    let t = &s.thrusters;
+    let t = &s.config.thrusters;
     let _ = writeln!(
         out,
         "\njets: mode {}, period {} s, min on {} s, Isp {} s",
         t.mode.name(),
-        seconds(s.control.period_ns),
+        seconds(s.config.control.period_ns),
         seconds(t.min_on_ns),
         t.isp_s
     );
@@ -61,7 +61,7 @@ pub fn describe(s: &Scenario) -> String {
         t.transverse.arm_m,
         t.transverse.authority_n_m()
     );
-    let i = &s.integrator;
+    let i = &s.config.integrator;
     let method = match i.method {
         Method::Variable => format!(
             "variable Euler, first h {h} s, rtol {:e}, atol {:e}, h in [{}, {}] s",
@@ -80,16 +80,16 @@ pub fn describe(s: &Scenario) -> String {
         m.atmosphere.label(),
         m.atmosphere.valid_range_m().0,
         m.atmosphere.valid_range_m().1,
-        s.end.parachute_altitude_m,
-        seconds(s.end.max_time_ns),
-        seconds(s.sample_every_ns)
+        s.config.end.parachute_altitude_m,
+        seconds(s.config.end.max_time_ns),
+        seconds(s.config.sample_every_ns)
     );
-    match crate::scenario::dispersion::Dispersions::parse(s) {
+    match descent_scenario::dispersion::Dispersions::parse(s) {
         Ok(d) if !d.is_empty() => {
             let _ = writeln!(out, "dispersions (for descent mc):");
             for (key, spread) in &d.keys {
                 let text = match spread {
-                    crate::scenario::dispersion::Spread::Normal { mean, sigma, min, max } => {
+                    descent_scenario::dispersion::Spread::Normal { mean, sigma, min, max } => {
                         let bounds = match (min, max) {
                             (None, None) => String::new(),
                             (lo, hi) => format!(
@@ -100,7 +100,7 @@ pub fn describe(s: &Scenario) -> String {
                         };
                         format!("normal, mean {mean}, sigma {sigma}{bounds}")
                     }
-                    crate::scenario::dispersion::Spread::Uniform { min, max } => {
+                    descent_scenario::dispersion::Spread::Uniform { min, max } => {
                         format!("uniform in [{min}, {max}]")
                     }
                 };
@@ -119,7 +119,7 @@ pub fn describe(s: &Scenario) -> String {
             let _ = writeln!(out, "dispersions: {e}");
         }
     }
-    if !s.events.is_empty() {
+    if !s.config.events.is_empty() {
         let _ = writeln!(out, "events:");
         for line in s.event_lines(Faults::Shown) {
             let _ = writeln!(out, "  {line}");
@@ -131,15 +131,15 @@ pub fn describe(s: &Scenario) -> String {
 /// The rigid body's coning modes at entry (docs/model.md section 13); nothing for the paper
 /// model, whose check reads as it always did.
 fn describe_rigid_body(out: &mut String, s: &Scenario, omega_rad_s: f64) {
-    if s.attitude.model != crate::model::AttitudeModel::RigidBody {
+    if s.config.attitude.model != descent_core::motion::AttitudeModelKind::RigidBody {
         return;
     }
-    let half_gyro = 0.5 * s.model.vehicle.inertia_ratio() * s.entry.roll_rate_rad_s;
+    let half_gyro = 0.5 * s.config.model.vehicle.inertia_ratio() * s.config.entry.roll_rate_rad_s;
     let omega_alpha = half_gyro.hypot(omega_rad_s);
     let _ = writeln!(
         out,
         "\nrigid-body attitude (docs/model.md section 13), transverse gate {} rad",
-        s.attitude.transverse_gate_rad
+        s.config.attitude.transverse_gate_rad
     );
     let _ = writeln!(
         out,
@@ -159,17 +159,17 @@ fn describe_rigid_body(out: &mut String, s: &Scenario, omega_rad_s: f64) {
 /// The law the scenario names, its parameters, and what its gains imply (the averaged time
 /// constants and the discrete averaged solution) when it has gains.
 fn describe_law(out: &mut String, s: &Scenario, h: f64) {
-    let eps = s.model.epsilon;
-    let _ = writeln!(out, "\ncontrol law (docs/model.md sections 6 and 12): {}", s.control.mode.name());
-    let kind = s.control.mode.law().unwrap_or(LawKind::Bellman);
-    if s.control.mode == ControlMode::Off {
+    let eps = s.config.model.epsilon;
+    let _ = writeln!(out, "\ncontrol law (docs/model.md sections 6 and 12): {}", s.config.control.mode.name());
+    let kind = s.config.control.mode.law().unwrap_or(LawKind::Bellman);
+    if s.config.control.mode == ControlMode::Off {
         let _ = writeln!(out, "  off; a control_on event would put the {} law in command", kind.name());
     }
     for parameter in kind.parameters() {
-        let value = s.control.law_values.get(parameter.key);
+        let value = s.config.control.law_values.get(parameter.key);
         let _ = writeln!(out, "  {:<38} = {value}   ({})", parameter.key, parameter.about);
     }
-    let Some(gains) = kind.build(&s.control.law_values).gains() else {
+    let Some(gains) = kind.build(&s.config.control.law_values).gains() else {
         let _ = writeln!(out, "  gains, averaged time constants and discrete averaged solution: {NO_GAINS}");
         return;
     };

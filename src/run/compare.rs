@@ -7,10 +7,11 @@ use std::fmt::Write;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::integrate::{Method, Tolerance, ticks};
-use crate::scenario::Scenario;
+use descent_core::integrate::{Method, Tolerance, ticks};
+use descent_scenario::Scenario;
 use crate::session::{Failure, Outcome, print};
-use crate::sim::{Sim, Status, Summary};
+use descent_core::sim::{Status, Summary};
+use crate::session::Sim;
 
 /// Fixed steps tried (s).
 pub const FIXED_STEPS_S: [f64; 6] = [0.01, 0.005, 0.002, 0.001, 0.0005, 0.0002];
@@ -50,12 +51,12 @@ pub struct Report {
 
 fn with_integrator(base: &Scenario, method: Method, step_s: f64, tolerance: Option<Tolerance>) -> Scenario {
     let mut s = base.clone();
-    s.integrator.method = method;
-    s.integrator.step_ns = ticks(step_s);
+    s.config.integrator.method = method;
+    s.config.integrator.step_ns = ticks(step_s);
     if let Some(t) = tolerance {
-        s.integrator.tolerance = t;
-        s.integrator.min_step_ns = s.integrator.min_step_ns.min(ticks(1e-6));
-        s.integrator.step_ns = s.integrator.step_ns.clamp(s.integrator.min_step_ns, s.integrator.max_step_ns);
+        s.config.integrator.tolerance = t;
+        s.config.integrator.min_step_ns = s.config.integrator.min_step_ns.min(ticks(1e-6));
+        s.config.integrator.step_ns = s.config.integrator.step_ns.clamp(s.config.integrator.min_step_ns, s.config.integrator.max_step_ns);
     }
     // Outputs are not needed: only the end state.
     s
@@ -76,7 +77,7 @@ pub fn measure(base: &Scenario) -> Report {
         vec![(Method::Rk4, REFERENCE_STEP_S, None), (Method::Rk4, 2.0 * REFERENCE_STEP_S, None)];
     jobs.extend(FIXED_STEPS_S.iter().map(|&h| (Method::Fixed, h, None)));
     jobs.extend(RTOLS.iter().map(|&rtol| {
-        (Method::Variable, base.integrator.step_ns as f64 * 1e-9, Some(Tolerance { rtol, atol: rtol * 1e-3 }))
+        (Method::Variable, base.config.integrator.step_ns as f64 * 1e-9, Some(Tolerance { rtol, atol: rtol * 1e-3 }))
     }));
     let results: Vec<(Summary, Option<String>)> =
         jobs.par_iter().map(|&(m, h, tol)| fly(with_integrator(base, m, h, tol))).collect();
@@ -104,7 +105,7 @@ pub fn measure(base: &Scenario) -> Report {
         })
         .collect();
     Report {
-        scenario: base.name.clone(),
+        scenario: base.config.name.clone(),
         reference: reference_label(base),
         reference_self_check: (
             (reference.alpha_end_rad - coarse.alpha_end_rad).abs(),
@@ -117,7 +118,7 @@ pub fn measure(base: &Scenario) -> Report {
 fn reference_label(base: &Scenario) -> String {
     format!(
         "classical RK4 at h = {REFERENCE_STEP_S} s on the same event grid ({} thrusters), end state at the parachute altitude",
-        base.thrusters.mode.name()
+        base.config.thrusters.mode.name()
     )
 }
 

@@ -9,14 +9,15 @@ use anyhow::Context;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::model::AttitudeModel;
-use crate::record::{CsvTable, MemoryRecorder, shortest};
-use crate::scenario::Scenario;
+use descent_core::motion::AttitudeModelKind;
+use descent_record::{CsvTable, MemoryRecorder, shortest};
+use descent_scenario::Scenario;
 use crate::session::{Failure, Outcome, print};
-use crate::sim::{Sample, Sim, Status, Summary};
+use descent_core::sim::{Sample, Status, Summary};
+use crate::session::Sim;
 
 /// The two models, in column order.
-pub const MODELS: [AttitudeModel; 2] = [AttitudeModel::Paper, AttitudeModel::RigidBody];
+pub const MODELS: [AttitudeModelKind; 2] = [AttitudeModelKind::Paper, AttitudeModelKind::RigidBody];
 
 /// One model's flight, as the table shows it.
 #[derive(Clone, Debug, Serialize)]
@@ -52,9 +53,9 @@ struct Flight {
     error: Option<String>,
 }
 
-fn on_model(base: &Scenario, model: AttitudeModel) -> Scenario {
+fn on_model(base: &Scenario, model: AttitudeModelKind) -> Scenario {
     let mut s = base.clone();
-    s.attitude.model = model;
+    s.config.attitude.model = model;
     s
 }
 
@@ -69,7 +70,7 @@ fn fly(scenario: Scenario) -> Flight {
     Flight { summary: sim.summary(), samples: memory.samples, error }
 }
 
-fn column(model: AttitudeModel, flight: &Flight) -> Column {
+fn column(model: AttitudeModelKind, flight: &Flight) -> Column {
     let s = &flight.summary;
     Column {
         model: model.name(),
@@ -110,7 +111,7 @@ fn measure_flights(base: &Scenario) -> (Report, Vec<Flight>) {
     let pairs = common(&flights[0].samples, &flights[1].samples);
     let max = |f: fn(&Sample) -> f64| pairs.iter().map(|(p, r)| (f(p) - f(r)).abs()).fold(0.0, f64::max);
     let report = Report {
-        scenario: base.name.clone(),
+        scenario: base.config.name.clone(),
         columns: MODELS.iter().zip(&flights).map(|(&m, f)| column(m, f)).collect(),
         max_alpha_difference_rad: max(|s| s.state.alpha_rad),
         max_omega_x_difference_rad_s: max(|s| s.state.roll_rate_rad_s),

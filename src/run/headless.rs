@@ -5,12 +5,12 @@
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::integrate::ticks;
-use crate::scenario::Scenario;
+use descent_core::integrate::ticks;
+use descent_scenario::Scenario;
 use crate::session::options::OutputOptions;
 use crate::session::outputs::{self, RecordByDefault};
 use crate::session::{Failure, Flight, Interrupt, Outcome, print, say};
-use crate::sim::journal::Replayer;
+use descent_core::sim::Replayer;
 
 /// Simulated time between two updates of the progress bar.
 const PROGRESS_S: f64 = 0.5;
@@ -100,15 +100,15 @@ fn progress_bar(flight: &Flight, output: &OutputOptions) -> ProgressBar {
     )
     .unwrap_or_else(|_| ProgressStyle::default_bar());
     bar.set_style(style);
-    bar.set_message(flight.sim().scenario().name.clone());
+    bar.set_message(flight.sim().config().name.clone());
     bar
 }
 
 /// How far down the descent is, in thousandths of the way to the end altitude.
 fn altitude_progress(flight: &Flight) -> u64 {
     let scenario = flight.sim().scenario();
-    let start = scenario.entry.altitude_m;
-    let end = scenario.end.parachute_altitude_m;
+    let start = scenario.config.entry.altitude_m;
+    let end = scenario.config.end.parachute_altitude_m;
     let fraction = (start - flight.sim().state().altitude_m) / (start - end);
     (fraction.clamp(0.0, 1.0) * 1000.0) as u64
 }

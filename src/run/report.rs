@@ -2,7 +2,7 @@
 
 use std::fmt::Write;
 
-use crate::scenario::builtin;
+use descent_scenario::builtin;
 
 /// `descent scenarios`.
 pub fn scenario_list() -> String {

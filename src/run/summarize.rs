@@ -8,10 +8,10 @@ use std::path::PathBuf;
 
 use super::campaign::CAMPAIGN_COLUMNS;
 use super::campaign_report::{self, CampaignId, InvalidDraw, Limits, RowOutcome, RunRow};
-use crate::control::{JetFault, JetId};
-use crate::scenario::dispersion::Dispersions;
+use descent_core::control::{JetFault, JetId};
+use descent_scenario::dispersion::Dispersions;
 use crate::session::{Failure, Outcome, load_scenario, print, say};
-use crate::sim::RunEnd;
+use descent_core::sim::RunEnd;
 
 /// What `descent summarize` is asked for.
 #[derive(Clone, Debug)]
@@ -49,7 +49,7 @@ fn read_all(paths: &[PathBuf]) -> Result<Vec<Record>, Failure> {
     let mut records = Vec::new();
     for path in paths {
         let fail = |e: &dyn std::fmt::Display| Failure::setup(anyhow::anyhow!("{}: {e}", path.display()));
-        let text = crate::scenario::read_input(path).map_err(|e| fail(&e))?;
+        let text = descent_scenario::read_input(path).map_err(|e| fail(&e))?;
         let mut reader = csv::ReaderBuilder::new().has_headers(true).from_reader(text.as_bytes());
         let header = reader.headers().map_err(|e| fail(&e))?.clone();
         for column in ["run_index", "run_seed", "end_reason"].iter().chain(CAMPAIGN_COLUMNS.iter()) {
@@ -201,15 +201,15 @@ fn campaign_id(argument: &str, seed: u64, runs: u64) -> Result<CampaignId, Failu
     let scenario = load_scenario(scenario_argument, &sets)?;
     let dispersions = Dispersions::parse(&scenario).map_err(Failure::setup)?;
     Ok(CampaignId {
-        name: scenario.name.clone(),
+        name: scenario.config.name.clone(),
         argument: argument.to_string(),
         seed,
         planned_runs: runs,
         dispersed_keys: dispersions.keys.len(),
         jets_with_failures: dispersions.jets.len(),
         limits: Limits {
-            alpha_max_rad: scenario.criteria.alpha_max_rad,
-            omega_x_max_rad_s: scenario.criteria.omega_x_max_rad_s,
+            alpha_max_rad: scenario.config.criteria.alpha_max_rad,
+            omega_x_max_rad_s: scenario.config.criteria.omega_x_max_rad_s,
         },
     })
 }

@@ -6,11 +6,11 @@ use std::fmt::Write as _;
 use anyhow::Context;
 use rayon::prelude::*;
 
-use crate::record::{CsvTable, shortest};
-use crate::scenario::{Override, Scenario};
+use descent_record::{CsvTable, shortest};
+use descent_scenario::{Override, Scenario};
 use crate::session::options::{Range, SweepOptions};
 use crate::session::{Failure, Interrupt, Outcome, interrupt, print, say};
-use crate::sim::{RunEnd, Summary};
+use descent_core::sim::{RunEnd, Summary};
 
 /// A grid point whose flight failed while running.
 #[derive(Debug, thiserror::Error)]
@@ -157,7 +157,7 @@ fn write_row(out: &mut CsvTable, p: &Point) {
 fn table(base: &Scenario, ranges: &[Range], points: &[Point]) -> String {
     let mut out = String::new();
     let keys: Vec<String> = ranges.iter().map(|r| r.key.to_string()).collect();
-    let _ = writeln!(out, "sweep of {} over {}: {} points", base.name, keys.join(" x "), points.len());
+    let _ = writeln!(out, "sweep of {} over {}: {} points", base.config.name, keys.join(" x "), points.len());
     let mut header = keys.iter().map(|k| format!("{k:>22}")).collect::<Vec<_>>().join(" ");
     header += &format!(
         " {:>11} {:>5} {:>11} {:>11} {:>9} {:>9} {:>10} {:>10}",

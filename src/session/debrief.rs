@@ -5,8 +5,8 @@
 use std::fmt;
 
 use super::{Flight, Interrupt};
-use crate::scenario::Scenario;
-use crate::sim::Summary;
+use descent_scenario::Scenario;
+use descent_core::sim::Summary;
 
 /// The operator's flight and the law's, side by side.
 #[derive(Clone, Debug, PartialEq)]
@@ -60,19 +60,19 @@ impl fmt::Display for Debrief {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::{ControlMode, JetId};
-    use crate::integrate::ticks;
-    use crate::sim::Command;
+    use descent_core::control::{ControlMode, JetId};
+    use descent_core::integrate::ticks;
+    use descent_core::sim::Command;
 
     fn case() -> Scenario {
-        let base = crate::scenario::load("bakry2022-dispersed", &[]).unwrap();
+        let base = descent_scenario::load("bakry2022-dispersed", &[]).unwrap();
         super::super::campaign_case(&base, 3, 5, super::super::Tell::Nothing).unwrap()
     }
 
     #[test]
     fn the_law_alone_is_a_plain_headless_flight_of_the_case() {
         let scenario = case();
-        let mut plain = crate::sim::Sim::new(scenario.clone());
+        let mut plain = crate::session::Sim::new(scenario.clone());
         plain.run(&mut ());
         assert!(scenario.has_jet_faults() || scenario.case.is_some());
         assert_eq!(law_alone(&scenario), plain.summary());

@@ -8,11 +8,13 @@
 use std::path::{Path, PathBuf};
 
 use super::interrupt::Interrupt;
-use crate::integrate::ticks;
-use crate::record::Recorder;
-use crate::scenario::Scenario;
-use crate::sim::journal::{Expected, Journal, JournalError, Replayer};
-use crate::sim::{Command, CommandError, EndReason, Level, LogEntry, Observer, RunEnd, Sim, Status, Summary};
+use descent_core::integrate::ticks;
+use descent_record::Recorder;
+use descent_scenario::Scenario;
+use descent_core::sim::{Expected, Replayer};
+use descent_scenario::journal::{Journal, JournalError};
+use descent_core::sim::{Command, CommandError, EndReason, Level, LogEntry, Observer, RunEnd, Status, Summary};
+use crate::session::Sim;
 
 /// Simulated time between two looks at the interrupt.
 const CHUNK_S: f64 = 0.05;
@@ -190,7 +192,7 @@ impl<V: Observer> Flight<V> {
             recorder.rewind(rewound.number, from_ns, rewound.to_ns);
         }
         if let Some(file) = &mut self.journal {
-            file.journal.rewinds.push(crate::sim::journal::Rewind {
+            file.journal.rewinds.push(descent_scenario::journal::Rewind {
                 from_ns,
                 to_ns: rewound.to_ns,
                 discarded: rewound.discarded,
@@ -276,7 +278,7 @@ impl<V: Observer> Flight<V> {
         if result.is_err() {
             self.replayer = None;
         }
-        result
+        result.map_err(JournalError::from)
     }
 
     /// Rewrites the journal file (a few kB) from the simulation's commands.
@@ -309,12 +311,13 @@ impl<V: Observer> Flight<V> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::{ControlMode, JetId};
-    use crate::record::MemoryRecorder;
-    use crate::scenario::{KeyPath, Override};
+    use descent_core::control::{ControlMode, JetId};
+    use descent_record::MemoryRecorder;
+    use descent_scenario::{KeyPath, Override};
+    use descent_core::config::SetValue;
 
     fn scenario() -> Scenario {
-        crate::scenario::load("bakry2022", &[Override::parse("end.max_time_s=60").unwrap()]).unwrap()
+        descent_scenario::load("bakry2022", &[Override::parse("end.max_time_s=60").unwrap()]).unwrap()
     }
 
     #[test]
@@ -332,7 +335,7 @@ mod tests {
         original.advance_to(ticks(9.3), &never).unwrap();
         original.apply(Command::SetControl(ControlMode::BELLMAN)).unwrap();
         let set =
-            Command::Set { key: KeyPath::parse("integrator.method").unwrap(), value: "variable".into() };
+            Command::Set { key: KeyPath::parse("integrator.method").unwrap(), value: SetValue::new("\"variable\"") };
         original.apply(set).unwrap();
         original.advance_to(ticks(20.0) + 12_345, &never).unwrap();
         let flown = original.finish();
@@ -356,11 +359,11 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("case.journal.toml");
         let base =
-            crate::scenario::load("bakry2022-dispersed", &[Override::parse("end.max_time_s=60").unwrap()])
+            descent_scenario::load("bakry2022-dispersed", &[Override::parse("end.max_time_s=60").unwrap()])
                 .unwrap();
         // Seed 3, run 52 draws transverse+ failing off at 48.7 s: the fault must come back too.
         let case = super::super::campaign_case(&base, 3, 52, super::super::Tell::Nothing).unwrap();
-        assert!(case.has_jet_faults(), "{:?}", case.events);
+        assert!(case.has_jet_faults(), "{:?}", case.config.events);
         let never = Interrupt::never();
         let mut original = Flight::new(case.clone(), MemoryRecorder::default(), Vec::new())
             .journaled(path.clone(), String::new());
@@ -378,7 +381,7 @@ mod tests {
         assert_eq!((run.seed, run.run_index), (3, 52));
 
         let (replay_scenario, replayer) = super::super::load_journal(&path).unwrap();
-        assert_eq!(replay_scenario.events, case.events, "the drawn faults, drawn again");
+        assert_eq!(replay_scenario.config.events, case.config.events, "the drawn faults, drawn again");
         assert_eq!(replay_scenario.case, case.case);
         let mut replay =
             Flight::new(replay_scenario, MemoryRecorder::default(), Vec::new()).replaying(replayer);
@@ -392,14 +395,14 @@ mod tests {
 
     #[test]
     fn a_master_seed_beyond_toml_integers_survives_the_journal() {
-        let base = crate::scenario::load("bakry2022-dispersed", &[]).unwrap();
+        let base = descent_scenario::load("bakry2022-dispersed", &[]).unwrap();
         let case = super::super::campaign_case(&base, u64::MAX, 2, super::super::Tell::Nothing).unwrap();
         let journal = Journal::new(&case, String::new());
         let back = Journal::from_toml(&journal.to_toml().unwrap()).unwrap();
         let run = back.campaign.unwrap();
         assert_eq!((run.seed, run.run_index), (u64::MAX, 2));
         let again = super::super::journal_scenario(&back).unwrap();
-        assert_eq!(again.events, case.events);
+        assert_eq!(again.config.events, case.config.events);
     }
 
     #[test]
@@ -417,11 +420,11 @@ mod tests {
     #[test]
     fn a_command_off_the_step_grid_stops_the_replay_with_a_reason() {
         let mut journal = Journal::new(&scenario(), String::new());
-        journal.commands.push(crate::sim::journal::JournalLine {
+        journal.commands.push(descent_scenario::journal::JournalLine {
             t_ns: 1_500,
-            action: crate::sim::journal::Action::Mark { note: "odd".into() },
+            action: descent_scenario::journal::Action::Mark { note: "odd".into() },
         });
-        let replayer = Replayer::new(&journal).unwrap();
+        let replayer = journal.replayer().unwrap();
         let mut flight = Flight::new(scenario(), (), Vec::new()).replaying(replayer);
         let error = flight.run_to_end(&Interrupt::never()).unwrap_err();
         assert!(error.to_string().contains("without a step boundary"), "{error}");

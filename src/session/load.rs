@@ -5,9 +5,10 @@
 use std::path::Path;
 
 use super::{Failure, say};
-use crate::scenario::dispersion::Dispersions;
-use crate::scenario::{Override, Scenario};
-use crate::sim::journal::{Journal, Replayer};
+use descent_scenario::dispersion::Dispersions;
+use descent_scenario::{Override, Scenario};
+use descent_core::sim::Replayer;
+use descent_scenario::journal::Journal;
 
 /// Loads a scenario argument with its `--set` overrides.
 pub fn load_scenario(argument: &str, set: &[String]) -> Result<Scenario, Failure> {
@@ -15,16 +16,16 @@ pub fn load_scenario(argument: &str, set: &[String]) -> Result<Scenario, Failure
         .iter()
         .map(|text| Override::parse(text).map_err(|e| Failure::setup(anyhow::anyhow!("--set {e}"))))
         .collect::<Result<Vec<_>, _>>()?;
-    crate::scenario::load(argument, &overrides).map_err(Failure::setup)
+    descent_scenario::load(argument, &overrides).map_err(Failure::setup)
 }
 
 /// Reads a journal file and the scenario it flew.
 pub fn load_journal(path: &Path) -> Result<(Scenario, Replayer), Failure> {
     let fail = |e: &dyn std::fmt::Display| Failure::setup(anyhow::anyhow!("{}: {e}", path.display()));
-    let text = crate::scenario::read_input(path).map_err(|e| fail(&format!("cannot read: {e}")))?;
+    let text = descent_scenario::read_input(path).map_err(|e| fail(&format!("cannot read: {e}")))?;
     let journal = Journal::from_toml(&text).map_err(|e| fail(&e))?;
     let scenario = journal_scenario(&journal).map_err(|e| fail(&e.error))?;
-    let replayer = Replayer::new(&journal).map_err(|e| fail(&e))?;
+    let replayer = journal.replayer().map_err(|e| fail(&e))?;
     Ok((scenario, replayer))
 }
 
@@ -33,7 +34,7 @@ pub fn load_journal(path: &Path) -> Result<(Scenario, Replayer), Failure> {
 pub fn journal_scenario(journal: &Journal) -> Result<Scenario, Failure> {
     let fail = |e: &dyn std::fmt::Display| Failure::setup(anyhow::anyhow!("the journal's scenario: {e}"));
     let overrides = journal.parsed_overrides().map_err(|e| fail(&e))?;
-    let scenario = crate::scenario::from_source(journal.source(), &overrides).map_err(|e| fail(&e))?;
+    let scenario = descent_scenario::from_source(journal.source(), &overrides).map_err(|e| fail(&e))?;
     match journal.campaign {
         Some(run) => campaign_case(&scenario, run.seed, run.run_index, Tell::Nothing),
         None => Ok(scenario),

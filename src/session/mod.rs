@@ -19,3 +19,6 @@ pub use interrupt::Interrupt;
 pub use load::{Tell, campaign_case, journal_scenario, load_journal, load_scenario};
 pub use outcome::{EXIT_CODES, Failure, Outcome};
 pub use say::{print, say};
+
+/// A flight of a scenario file, of whichever attitude model it names.
+pub type Sim = descent_core::sim::AnySim<descent_scenario::Scenario>;

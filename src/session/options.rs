@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use crate::scenario::{KeyPath, doc};
+use descent_scenario::{KeyPath, doc};
 
 /// Where a run's Rerun recording goes.
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -1,6 +1,6 @@
 //! How a command ended, and the exit code each ending maps to (defined here only).
 
-use crate::sim::{EndReason, Status, Summary};
+use descent_core::sim::{EndReason, Status, Summary};
 
 /// The exit-code table, for `--help`.
 pub const EXIT_CODES: &str = "\

@@ -11,8 +11,8 @@ use anyhow::Context;
 
 use super::Failure;
 use super::options::{OutputOptions, RecordOptions};
-use crate::record::{CsvRecorder, Recorder};
-use crate::scenario::Scenario;
+use descent_record::{CsvRecorder, Recorder};
+use descent_scenario::Scenario;
 
 /// The folder recordings go to by default.
 pub const RECORDINGS_FOLDER: &str = "recordings";
@@ -56,7 +56,7 @@ pub fn open(
     let mut outputs = Outputs { recorders: Vec::new(), recording_path: None, notes: Vec::new() };
     open_recording(scenario, &output.recording, default, output.quiet, &mut outputs)?;
     if let Some(path) = &output.csv {
-        let csv = CsvRecorder::create(path, scenario.attitude.model)
+        let csv = CsvRecorder::create(path, scenario.config.attitude.model)
             .with_context(|| format!("cannot write CSV to {}", path.display()))
             .map_err(Failure::setup)?;
         outputs.recorders.push(Box::new(csv));
@@ -151,7 +151,7 @@ fn open_recording(
     quiet: bool,
     outputs: &mut Outputs,
 ) -> Result<(), Failure> {
-    use crate::record::rerun::{RerunError, RerunRecorder, RerunTarget, connect_url, disabled_by_env};
+    use descent_record::rerun::{RerunError, RerunRecorder, RerunTarget, connect_url, disabled_by_env};
     let explicit = args.record.is_some() || args.connect.is_some() || args.spawn;
     // `--connect` streams instead of the default file; `--spawn` beside it.
     let by_default =
@@ -204,7 +204,7 @@ fn open_recording(
 /// and returns its URL; a viewer of another version is used with a warning.
 #[cfg(feature = "rerun")]
 fn spawn_viewer(quiet: bool) -> Result<String, Failure> {
-    use crate::record::viewer::{self, Executable};
+    use descent_record::viewer::{self, Executable};
     let executable = Executable::find().map_err(Failure::setup)?;
     if let Some(warning) = executable.version_warning() {
         super::say(&format!("warning: {warning}"));

@@ -3,10 +3,11 @@
 //! Pure: it reads the simulation but never steps it or does I/O.
 
 use super::prompt::{Edit, Prompt, PromptKind};
-use crate::control::{ControlMode, JetId, Parameter};
-use crate::integrate::{Method, ticks};
-use crate::scenario::{KeyPath, Override};
-use crate::sim::{Command, Sim};
+use descent_core::control::{ControlMode, JetId, Parameter};
+use descent_core::integrate::{Method, ticks};
+use descent_scenario::{KeyPath, Override, set_value};
+use descent_core::sim::{Command};
+use crate::session::Sim;
 
 /// How far `b` goes back without a count (s of sim time).
 pub const REWIND_STEP_S: f64 = 10.0;
@@ -166,7 +167,7 @@ impl Default for App {
 }
 
 fn set(key: &str, value: toml::Value) -> Option<Effect> {
-    KeyPath::parse(key).ok().map(|key| Effect::Sim(Command::Set { key, value }))
+    KeyPath::parse(key).ok().map(|key| Effect::Sim(Command::Set { key, value: set_value(&value) }))
 }
 
 /// Whether `action` would change the flight (refused while a journal is replayed, so a
@@ -262,7 +263,7 @@ impl App {
             Action::Faster => Some(Effect::Faster),
             Action::Slower => Some(Effect::Slower),
             Action::ToggleMethod => {
-                let next = match scenario.integrator.method {
+                let next = match scenario.config.integrator.method {
                     Method::Fixed => "variable",
                     Method::Variable | Method::Rk4 => "fixed",
                 };
@@ -276,16 +277,16 @@ impl App {
                 self.selected_jet = JetId::ALL[next];
                 None
             }
-            Action::FailJet => self.fault(crate::control::JetFault::FailedOff),
-            Action::StickJet => self.fault(crate::control::JetFault::StuckOn),
-            Action::RestoreJet => self.fault(crate::control::JetFault::Nominal),
+            Action::FailJet => self.fault(descent_core::control::JetFault::FailedOff),
+            Action::StickJet => self.fault(descent_core::control::JetFault::StuckOn),
+            Action::RestoreJet => self.fault(descent_core::control::JetFault::Nominal),
             Action::NextWeight => {
                 self.selected_weight = (self.selected_weight + 1) % tuned_parameters(sim).len().max(1);
                 None
             }
             Action::WeightUp | Action::WeightDown => {
                 let parameter = self.selected_parameter(sim)?;
-                let value = scenario.control.law_values.get(parameter.key);
+                let value = scenario.config.control.law_values.get(parameter.key);
                 let factor = if action == Action::WeightUp { 2.0 } else { 0.5 };
                 set(parameter.key, toml::Value::Float(value * factor))
             }
@@ -342,7 +343,7 @@ impl App {
     }
 
     fn finer_or_coarser(&self, finer: bool, sim: &Sim) -> Option<Effect> {
-        let integrator = &sim.scenario().integrator;
+        let integrator = &sim.config().integrator;
         match integrator.method {
             Method::Variable => {
                 // On the decade grid (1e-5, 1e-6…), so repeated presses do not drift.
@@ -352,7 +353,7 @@ impl App {
                 set("integrator.rtol", toml::Value::Float(rtol))
             }
             Method::Fixed | Method::Rk4 => {
-                let step = crate::integrate::seconds(integrator.step_ns) * if finer { 0.5 } else { 2.0 };
+                let step = descent_core::integrate::seconds(integrator.step_ns) * if finer { 0.5 } else { 2.0 };
                 set("integrator.step_s", toml::Value::Float(step))
             }
         }
@@ -383,7 +384,7 @@ impl App {
         parameters.get(self.selected_weight % parameters.len().max(1))
     }
 
-    fn fault(&self, fault: crate::control::JetFault) -> Option<Effect> {
+    fn fault(&self, fault: descent_core::control::JetFault) -> Option<Effect> {
         Some(Effect::Sim(Command::SetJetFault { jet: self.selected_jet, fault }))
     }
 
@@ -443,7 +444,7 @@ impl App {
             });
         }
         Some(match Override::parse(&text) {
-            Ok(o) => Effect::Sim(Command::Set { key: o.path, value: o.value }),
+            Ok(o) => Effect::Sim(Command::Set { key: o.path, value: set_value(&o.value) }),
             Err(e) => Effect::Refused(e.to_string()),
         })
     }
@@ -452,11 +453,12 @@ impl App {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::ControlMode;
-    use crate::control::JetFault;
+    use descent_core::control::ControlMode;
+    use descent_core::control::JetFault;
+    use descent_core::config::SetValue;
 
     fn sim() -> Sim {
-        Sim::new(crate::scenario::load("bakry2022", &[]).unwrap())
+        Sim::new(descent_scenario::load("bakry2022", &[]).unwrap())
     }
 
     #[test]
@@ -473,7 +475,7 @@ mod tests {
     fn method_and_step_changes_become_set_commands() {
         let (mut app, sim) = (App::default(), sim());
         let expect = |key: &str, value: toml::Value| {
-            Some(Effect::Sim(Command::Set { key: KeyPath::parse(key).unwrap(), value }))
+            Some(Effect::Sim(Command::Set { key: KeyPath::parse(key).unwrap(), value: set_value(&value) }))
         };
         assert_eq!(app.update(Action::ToggleMethod, &sim), expect("integrator.method", "variable".into()));
         assert_eq!(app.update(Action::Finer, &sim), expect("integrator.step_s", toml::Value::Float(0.0005)));
@@ -483,7 +485,7 @@ mod tests {
     #[test]
     fn control_cycles_through_its_modes() {
         let (mut app, mut sim) = (App::default(), sim());
-        let deadband = ControlMode::Law(crate::control::LawKind::Deadband);
+        let deadband = ControlMode::Law(descent_core::control::LawKind::Deadband);
         for expected in [deadband, ControlMode::Off, ControlMode::Manual, ControlMode::BELLMAN] {
             let effect = app.update(Action::CycleControl, &sim);
             assert_eq!(effect, Some(Effect::Sim(Command::SetControl(expected))));
@@ -512,7 +514,7 @@ mod tests {
         app.update(Action::NextWeight, &sim);
         let effect = app.update(Action::WeightUp, &sim);
         let key = KeyPath::parse("control.b_alpha").unwrap();
-        assert_eq!(effect, Some(Effect::Sim(Command::Set { key, value: toml::Value::Float(0.0002) })));
+        assert_eq!(effect, Some(Effect::Sim(Command::Set { key, value: SetValue::new("0.0002") })));
     }
 
     fn type_in(app: &mut App, sim: &Sim, text: &str) {
@@ -537,7 +539,7 @@ mod tests {
         let key = KeyPath::parse("control.a_alpha").unwrap();
         assert_eq!(
             app.update(Action::PromptSubmit, &sim),
-            Some(Effect::Sim(Command::Set { key, value: 8.into() }))
+            Some(Effect::Sim(Command::Set { key, value: SetValue::new("8") }))
         );
         app.update(Action::OpenSet, &sim);
         app.update(Action::PromptEdit(Edit::Insert('x')), &sim);
@@ -691,7 +693,7 @@ mod tests {
     fn the_tolerance_moves_on_the_decade_grid() {
         let (mut app, mut sim) = (App::default(), sim());
         sim.apply(
-            Command::Set { key: KeyPath::parse("integrator.method").unwrap(), value: "variable".into() },
+            Command::Set { key: KeyPath::parse("integrator.method").unwrap(), value: SetValue::new("\"variable\"") },
             &mut (),
         )
         .unwrap();
@@ -699,7 +701,7 @@ mod tests {
             let Some(Effect::Sim(command)) = app.update(Action::Finer, &sim) else { panic!("a set") };
             assert_eq!(
                 command,
-                Command::Set { key: KeyPath::parse("integrator.rtol").unwrap(), value: expected.into() }
+                Command::Set { key: KeyPath::parse("integrator.rtol").unwrap(), value: set_value(&expected.into()) }
             );
             sim.apply(command, &mut ()).unwrap();
         }
@@ -707,6 +709,6 @@ mod tests {
             let Some(Effect::Sim(command)) = app.update(Action::Coarser, &sim) else { panic!("a set") };
             sim.apply(command, &mut ()).unwrap();
         }
-        assert_eq!(sim.scenario().integrator.tolerance.rtol, 1e-6, "back exactly, no 9.999999999999999e-7");
+        assert_eq!(sim.config().integrator.tolerance.rtol, 1e-6, "back exactly, no 9.999999999999999e-7");
     }
 }

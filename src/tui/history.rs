@@ -4,9 +4,9 @@
 
 use std::collections::VecDeque;
 
-use crate::control::JetId;
-use crate::integrate::seconds;
-use crate::sim::{Command, JetEdge, Level, LogEntry, Observer, Sample};
+use descent_core::control::JetId;
+use descent_core::integrate::seconds;
+use descent_core::sim::{Command, JetEdge, Level, LogEntry, Observer, Sample};
 
 /// Points kept per chart series (at the 0.05 s minimum spacing: 1000 s of flight).
 pub const HISTORY_POINTS: usize = 20_000;
@@ -144,7 +144,7 @@ impl Observer for History {
     fn sample(&mut self, sample: &Sample) {
         self.latest = Some(*sample);
         let time_s = sample.time_s();
-        let spacing_ns = crate::integrate::ticks(HISTORY_SPACING_S);
+        let spacing_ns = descent_core::integrate::ticks(HISTORY_SPACING_S);
         let due = self.last_point_ns.is_none_or(|last| sample.t_ns - last >= spacing_ns);
         if due {
             self.last_point_ns = Some(sample.t_ns);
@@ -210,13 +210,13 @@ mod tests {
 
     #[test]
     fn a_whole_flight_at_every_step_stays_bounded() {
-        let scenario = crate::scenario::load(
+        let scenario = descent_scenario::load(
             "bakry2022",
-            &[crate::scenario::Override::parse("output.sample_every_s=0").unwrap()],
+            &[descent_scenario::Override::parse("output.sample_every_s=0").unwrap()],
         )
         .unwrap();
         let mut flight = History::default();
-        crate::sim::Sim::new(scenario).run(&mut flight);
+        crate::session::Sim::new(scenario).run(&mut flight);
         assert!(flight.history.len() <= HISTORY_POINTS);
         // 156 s at one point per 0.05 s.
         assert!(

@@ -22,12 +22,12 @@ use std::time::{Duration, Instant};
 use ratatui::DefaultTerminal;
 use ratatui::crossterm::event::Event;
 
-use crate::scenario::{Faults, Scenario};
+use descent_scenario::{Faults, Scenario};
 use crate::session::options::{ConsoleOptions, OutputOptions};
 use crate::session::outputs::{self, RecordByDefault};
 use crate::session::{Debrief, Failure, Flight, Interrupt, Outcome, interrupt, journal_scenario, print, say};
-use crate::sim::Level;
-use crate::sim::journal::{Expected, Replayer};
+use descent_core::sim::Level;
+use descent_core::sim::{Expected, Replayer};
 use app::{Action, App, Effect};
 use history::{History, Tick, TickKind};
 use pacer::{PaceMeter, Pacer};
@@ -129,7 +129,7 @@ impl Session {
         let outputs = outputs::open(&shown, output, RecordByDefault::Yes)?;
         let journal_path = match &outputs.recording_path {
             Some(path) => path.with_extension("journal.toml"),
-            None => outputs::default_recording_path(&scenario.name, Path::new(outputs::RECORDINGS_FOLDER))
+            None => outputs::default_recording_path(&scenario.config.name, Path::new(outputs::RECORDINGS_FOLDER))
                 .with_extension("journal.toml"),
         };
         if let Some(folder) = journal_path.parent().filter(|p| !p.as_os_str().is_empty()) {
@@ -196,7 +196,7 @@ impl Session {
     }
 
     /// Ends the flight where it stands, writes the journal and closes the recorders.
-    fn finish(&mut self) -> crate::sim::Summary {
+    fn finish(&mut self) -> descent_core::sim::Summary {
         let finished = self.flight.finish();
         if let Some(e) = finished.output_error {
             self.notes.push(format!("writing output: {e}"));
@@ -303,7 +303,7 @@ impl Console {
             return;
         }
         let start_ns = self.session.flight.sim().t_ns();
-        let chunk_ns = crate::integrate::ticks(
+        let chunk_ns = descent_core::integrate::ticks(
             (self.session.flight.sim().stepper().current_step_s() * 1000.0).max(1e-3),
         );
         let compute_start = self.now_s();
@@ -362,7 +362,7 @@ impl Console {
             }
             Effect::Resume => self.pacer.resume(now, t),
             Effect::StepOnce => {
-                let period_ns = self.session.flight.sim().scenario().control.period_ns;
+                let period_ns = self.session.flight.sim().config().control.period_ns;
                 self.session.advance_to(t.saturating_add(period_ns));
             }
             Effect::Faster | Effect::Slower => {
@@ -414,14 +414,14 @@ impl Console {
     /// lands paused, with the operator at the controls.
     fn rewind(&mut self, seconds: f64) {
         let t_ns = self.session.flight.sim().t_ns();
-        let to_ns = t_ns.saturating_sub(crate::integrate::ticks(seconds)).max(0);
+        let to_ns = t_ns.saturating_sub(descent_core::integrate::ticks(seconds)).max(0);
         let earlier: Vec<Tick> = self
             .session
             .flight
             .view()
             .ticks
             .iter()
-            .filter(|tick| tick.kind == TickKind::Rewind && tick.time_s <= crate::integrate::seconds(to_ns))
+            .filter(|tick| tick.kind == TickKind::Rewind && tick.time_s <= descent_core::integrate::seconds(to_ns))
             .cloned()
             .collect();
         let started = Instant::now();
@@ -429,7 +429,7 @@ impl Console {
             Ok(rewound) => {
                 let took_ms = started.elapsed().as_secs_f64() * 1e3;
                 let (from_s, to_s) =
-                    (crate::integrate::seconds(rewound.from_ns), crate::integrate::seconds(rewound.to_ns));
+                    (descent_core::integrate::seconds(rewound.from_ns), descent_core::integrate::seconds(rewound.to_ns));
                 let view = self.session.flight.view_mut();
                 for tick in earlier {
                     view.ticks.push(tick);
@@ -494,7 +494,7 @@ impl Console {
 
     /// The debrief of a drill or a campaign case's flight that ended with `operator`: the
     /// same case flown by the law alone beside it; none for other flights.
-    fn debrief_of(&self, operator: crate::sim::Summary) -> Option<Debrief> {
+    fn debrief_of(&self, operator: descent_core::sim::Summary) -> Option<Debrief> {
         if !self.options.drill && self.session.flight.sim().scenario().case.is_none() {
             return None;
         }
@@ -504,7 +504,7 @@ impl Console {
 
     /// The debrief to print after the flight's final `summary` (the law's flight is flown
     /// only if the flight ended before it was).
-    fn final_debrief(&self, summary: &crate::sim::Summary) -> Option<Debrief> {
+    fn final_debrief(&self, summary: &descent_core::sim::Summary) -> Option<Debrief> {
         match &self.debrief {
             Some(d) => Some(Debrief { operator: summary.clone(), law_alone: d.law_alone.clone() }),
             None => self.debrief_of(summary.clone()),
@@ -524,7 +524,7 @@ impl Console {
         }
     }
 
-    fn finish(&mut self) -> crate::sim::Summary {
+    fn finish(&mut self) -> descent_core::sim::Summary {
         let summary = self.session.finish();
         self.finished_notes.append(&mut self.session.notes);
         summary

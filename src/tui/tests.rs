@@ -8,9 +8,9 @@ use ratatui::style::Color;
 use super::app::{Action, App, Effect, Window};
 use super::history::History;
 use super::view::{self, Pace, Screen, Theme};
-use crate::integrate::ticks;
-use crate::scenario::{Override, load};
-use crate::sim::Sim;
+use descent_core::integrate::ticks;
+use descent_scenario::{Override, load};
+use crate::session::Sim;
 
 fn flown_to(seconds: f64, sets: &[&str]) -> (Sim, History) {
     let overrides: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
@@ -99,9 +99,9 @@ fn small_and_odd_sizes_draw_without_panicking() {
 #[test]
 fn a_stuck_transverse_jet_reads_apart_from_its_name() {
     let (mut sim, mut flight) = flown_to(5.0, &[]);
-    let stuck = crate::sim::Command::SetJetFault {
-        jet: crate::control::JetId::TransversePlus,
-        fault: crate::control::JetFault::StuckOn,
+    let stuck = descent_core::sim::Command::SetJetFault {
+        jet: descent_core::control::JetId::TransversePlus,
+        fault: descent_core::control::JetFault::StuckOn,
     };
     sim.apply(stuck, &mut flight).unwrap();
     for (width, height) in [(80, 24), (160, 48)] {
@@ -129,7 +129,7 @@ fn a_replay_waiting_for_t_at_120x40() {
 #[test]
 fn the_quit_question_and_a_mark_at_120x40() {
     let (mut sim, mut flight) = flown_to(20.0, &[]);
-    sim.apply(crate::sim::Command::Mark { note: "gust".into() }, &mut flight).unwrap();
+    sim.apply(descent_core::sim::Command::Mark { note: "gust".into() }, &mut flight).unwrap();
     sim.advance_to(ticks(30.0), &mut flight);
     assert_eq!(flight.ticks.len(), 1, "the mark is kept for the charts");
     let mut app = App::default();

@@ -14,9 +14,10 @@ use super::history::{History, Point, TickKind};
 use super::input::KEYS;
 use super::pacer::PaceReading;
 use super::prompt::{Prompt, PromptKind};
-use crate::control::{JetFault, JetId, ThrusterMode};
-use crate::integrate::{Method, seconds};
-use crate::sim::{EndReason, Level, Sim, Status};
+use descent_core::control::{JetFault, JetId, ThrusterMode};
+use descent_core::integrate::{Method, seconds};
+use descent_core::sim::{EndReason, Level, Status};
+use crate::session::Sim;
 
 /// Colours, or none at all when NO_COLOR is set.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -158,7 +159,7 @@ pub fn shorten_middle(text: &str, max: usize) -> String {
 /// Time and altitude to the parachute at the present descent rate, if descending.
 pub fn to_go(sim: &Sim) -> Option<(f64, f64)> {
     let x = sim.state();
-    let height_m = x.altitude_m - sim.scenario().end_altitude_m();
+    let height_m = x.altitude_m - sim.config().end_altitude_m();
     let sink_m_s = -x.velocity_m_s * x.flight_path_rad.sin();
     (sim.is_running() && height_m > 0.0 && sink_m_s > 0.0).then(|| (height_m / sink_m_s, height_m))
 }
@@ -177,7 +178,7 @@ pub fn state_label(sim: &Sim, app: &App) -> &'static str {
 }
 
 fn integrator_label(sim: &Sim) -> String {
-    let i = &sim.scenario().integrator;
+    let i = &sim.config().integrator;
     match i.method {
         Method::Fixed => format!("fixed Euler h={}", format_step(seconds(i.step_ns))),
         Method::Variable => format!(
@@ -218,7 +219,7 @@ fn draw_header(frame: &mut Frame, area: Rect, s: &Screen) {
     let bold = Style::default().add_modifier(Modifier::BOLD);
     let mut line1 = Fitted::new();
     line1.push(4, Span::styled(" descent ", bold));
-    line1.push(3, Span::raw(format!("{} ", shorten_middle(&sim.scenario().name, 28))));
+    line1.push(3, Span::raw(format!("{} ", shorten_middle(&sim.config().name, 28))));
     line1.push(10, Span::styled(format!(" {state} "), state_style));
     if s.app.replaying {
         line1.push(9, Span::styled(" REPLAY ", s.theme.highlight(Color::Magenta)));
@@ -231,12 +232,12 @@ fn draw_header(frame: &mut Frame, area: Rect, s: &Screen) {
     line1.push(8, Span::raw(format!("  warp {}", s.pace.warp)));
     line1.push(7, pace_span(s));
     let control = match (sim.control_mode(), s.app.selected_parameter(sim)) {
-        (crate::control::ControlMode::Manual, _) => format!("manual, {} ms pulses", s.app.pulse_ms),
+        (descent_core::control::ControlMode::Manual, _) => format!("manual, {} ms pulses", s.app.pulse_ms),
         (mode, Some(parameter)) => format!(
             "{} {}={}",
             mode.name(),
             parameter.short_name(),
-            sim.scenario().control.law_values.get(parameter.key)
+            sim.config().control.law_values.get(parameter.key)
         ),
         (mode, None) => mode.name().to_string(),
     };
@@ -244,9 +245,9 @@ fn draw_header(frame: &mut Frame, area: Rect, s: &Screen) {
     line2.push(6, Span::raw(format!(" {}", integrator_label(sim))));
     // Which attitude model is flying: a rehearsal on the truth model must not be
     // mistaken for one on the paper's.
-    line2.push(7, Span::raw(format!(" | attitude {}", sim.scenario().attitude.model.name())));
+    line2.push(7, Span::raw(format!(" | attitude {}", sim.config().attitude.model.name())));
     line2.push(9, Span::raw(format!(" | control {control}")));
-    line2.push(3, Span::raw(format!(" | {} jets", sim.scenario().thrusters.mode.name())));
+    line2.push(3, Span::raw(format!(" | {} jets", sim.config().thrusters.mode.name())));
     let rec_room = width.saturating_sub(line2.width() + 7).max(12);
     line2.push(2, Span::raw(format!(" | rec {}", shorten_middle(s.recording, rec_room))));
     frame.render_widget(Paragraph::new(vec![line1.fit(width), line2.fit(width)]), area);
@@ -300,7 +301,7 @@ fn draw_charts(frame: &mut Frame, area: Rect, s: &Screen) {
         // NaN marks a value that does not exist (the averaged prediction of a gainless law).
         visible.iter().filter(|p| !f(p).is_nan()).map(|p| (p.time_s, f(p) * scale)).collect()
     };
-    let criteria = &s.sim.scenario().criteria;
+    let criteria = &s.sim.config().criteria;
     let level = |y: f64| vec![(t0, y), (t1, y)];
     let span = window_label(s.app.window);
     let title = format!("altitude km, {span} ({t0:.0}-{t1:.0} s)");
@@ -478,7 +479,7 @@ fn draw_readouts(frame: &mut Frame, area: Rect, s: &Screen) {
     let x = sim.state();
     let env = sim.environment();
     let sample = sim.sample_now();
-    let bound = sim.scenario().k_alpha_bound;
+    let bound = sim.config().k_alpha_bound;
     let k_style = if env.k_alpha > bound { s.theme.fg(Color::Red) } else { Style::default() };
     let phase_slow =
         sample.decay_limit_rad_s.is_some_and(|limit| limit > 0.0 && sample.phase_rate_rad_s.abs() < limit);
@@ -555,7 +556,7 @@ fn draw_jets(frame: &mut Frame, area: Rect, s: &Screen) {
             Span::raw(figures),
         ]));
     }
-    let title = match sim.scenario().thrusters.mode {
+    let title = match sim.config().thrusters.mode {
         ThrusterMode::Ideal => "jets (ideal)",
         ThrusterMode::Pulse => "jets",
     };
@@ -823,7 +824,7 @@ fn draw_outcome(frame: &mut Frame, s: &Screen) {
         time(summary.alpha_settle_s),
         time(summary.omega_x_settle_s)
     )));
-    let criteria = &s.sim.scenario().criteria;
+    let criteria = &s.sim.config().criteria;
     let unsettled = [
         never_settled(
             "alpha",

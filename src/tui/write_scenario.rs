@@ -3,9 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::scenario::{Scenario, ScenarioError};
+use descent_scenario::{Scenario, ScenarioError};
 use crate::session::outputs;
-use crate::sim::Sim;
+use crate::session::Sim;
 
 /// Why the scenario could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -33,24 +33,24 @@ pub fn write_scenario(sim: &Sim) -> Result<PathBuf, WriteError> {
     let folder = Path::new(outputs::RECORDINGS_FOLDER);
     std::fs::create_dir_all(folder).map_err(|e| WriteError::io(folder, e))?;
     let path =
-        outputs::default_recording_path(&format!("{}-edited", scenario.name), folder).with_extension("toml");
+        outputs::default_recording_path(&format!("{}-edited", scenario.config.name), folder).with_extension("toml");
     let mut doc = scenario.document();
     pin_table(&mut doc, scenario, folder)?;
     // The law as it stands: off is a scenario value; manual control exists only here.
     let law = match sim.control_mode() {
-        crate::control::ControlMode::Manual => None,
+        descent_core::control::ControlMode::Manual => None,
         mode => Some(mode.name()),
     };
     if let (Some(law), Some(toml::Value::Table(control))) = (law, doc.get_mut("control")) {
         control.insert("law".into(), law.into());
     }
-    let faults: Vec<toml::Value> = crate::control::JetId::ALL
+    let faults: Vec<toml::Value> = descent_core::control::JetId::ALL
         .iter()
         .filter_map(|&jet| {
             let action = match sim.jets().get(jet).fault {
-                crate::control::JetFault::Nominal => return None,
-                crate::control::JetFault::FailedOff => "fail_off",
-                crate::control::JetFault::StuckOn => "stuck_on",
+                descent_core::control::JetFault::Nominal => return None,
+                descent_core::control::JetFault::FailedOff => "fail_off",
+                descent_core::control::JetFault::StuckOn => "stuck_on",
             };
             let mut event = toml::Table::new();
             event.insert("time_s".into(), toml::Value::Float(0.0));
@@ -69,11 +69,11 @@ pub fn write_scenario(sim: &Sim) -> Result<PathBuf, WriteError> {
     let header = format!(
         "# Written by the descent console at t = {:.3} s of a `{}` flight: the scenario with every\n# value changed during the flight, the control law in command (manual control is kept as\n# the scenario's law), and the jets' faults at that time as events at t = 0.\n",
         sim.time_s(),
-        scenario.name
+        scenario.config.name
     );
     std::fs::write(&path, header + &body).map_err(|e| WriteError::io(&path, e))?;
     let path_text = path.display().to_string();
-    crate::scenario::load(&path_text, &[]).map_err(WriteError::DoesNotLoad)?;
+    descent_scenario::load(&path_text, &[]).map_err(WriteError::DoesNotLoad)?;
     Ok(path)
 }
 
@@ -86,8 +86,8 @@ fn pin_table(doc: &mut toml::Table, scenario: &Scenario, folder: &Path) -> Resul
         return Ok(());
     };
     let pinned = match &scenario.source.origin {
-        crate::scenario::Origin::Builtin(_) => {
-            let text = crate::scenario::builtin::table(&relative)
+        descent_scenario::Origin::Builtin(_) => {
+            let text = descent_scenario::builtin::table(&relative)
                 .ok_or_else(|| WriteError::MissingTable(relative.clone()))?;
             let target = folder.join(&relative);
             if let Some(parent) = target.parent() {
@@ -98,7 +98,7 @@ fn pin_table(doc: &mut toml::Table, scenario: &Scenario, folder: &Path) -> Resul
             }
             relative
         }
-        crate::scenario::Origin::File(path) => {
+        descent_scenario::Origin::File(path) => {
             let original = path.parent().unwrap_or(Path::new(".")).join(&relative);
             let absolute = std::fs::canonicalize(&original).map_err(|e| WriteError::io(&original, e))?;
             absolute.display().to_string()

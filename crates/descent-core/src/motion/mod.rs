@@ -1,0 +1,175 @@
+//! The models of the vehicle's motion, behind one trait ([`AttitudeModel`]): each owns its
+//! whole state vector (attitude and translation), derives from it what the law and the
+//! summary see (V, γ, H, α, ω_x, θ), and gives the environment, the control acting at a state,
+//! the rates and the transverse jets' gate. [`Physics`] is what the right-hand side needs
+//! beyond the state. The registry below lists the models; the simulation is compiled once per
+//! model (`sim::Sim<M, _>`), so a model's step does no work for another.
+
+mod paper;
+pub mod physics;
+mod rigid_body;
+
+pub use paper::Paper;
+pub use physics::{ControlAt, Physics};
+pub use rigid_body::RigidBody;
+
+use crate::integrate::OdeState;
+use crate::model::{Environment, Model, State};
+
+/// A model of the vehicle's motion the simulation can fly.
+pub trait AttitudeModel: Clone + std::fmt::Debug {
+    /// The value of `attitude.model` that selects it.
+    const NAME: &'static str;
+    /// Whether its samples carry a real orientation and body rates (the recording draws it).
+    const HAS_BODY: bool;
+    /// Everything it integrates, the translation included.
+    type State: OdeState + std::fmt::Debug + PartialEq + Default;
+
+    /// Its constants, folded from the scenario's model and `[attitude]` once per flight (and
+    /// again after a `set` changes a coefficient).
+    fn new(model: &Model, attitude: &AttitudeConfig) -> Self;
+
+    /// The state at entry, from the scenario's entry state (V, γ, H, α, θ, ω_x).
+    fn entry_state(&self, entry: &State) -> Self::State;
+
+    /// The altitude at `x` (the end of the flight is located on it).
+    fn altitude_m(x: &Self::State) -> f64;
+
+    /// The state-only quantities at `x`: density, dynamic pressure, ω, k_α, k_ω…
+    fn environment(&self, model: &Model, x: &Self::State) -> Environment;
+
+    /// The control acting at `x`: pulse jets, those now firing; ideal jets, the law in
+    /// command on what it sees at `x`.
+    fn control_at(&self, physics: &Physics, x: &Self::State, env: &Environment) -> ControlAt;
+
+    /// dx/dt at `x` with `control` acting.
+    fn rates(&self, physics: &Physics, x: &Self::State, env: &Environment, control: &ControlAt) -> Self::State;
+
+    /// What the law and the summary see at `x`: V, γ, H, ω_x, α, and θ unwrapped next to
+    /// the `previous` view's.
+    fn view(&self, x: &Self::State, previous: &State) -> State;
+
+    /// The law's transverse torque demand at a control-period start, through whatever
+    /// gate the model's jets need (none by default).
+    fn gate_transverse(&self, _x: &Self::State, _env: &Environment, demand_n_m: f64) -> f64 {
+        demand_n_m
+    }
+
+    /// The real orientation and body rates at `x`, for a model that has them.
+    fn body_attitude(&self, _x: &Self::State) -> Option<BodyAttitude> {
+        None
+    }
+}
+
+/// dx/dt at `x`: the environment there, the control acting, the model's rates.
+#[inline(always)]
+pub fn rates_at<M: AttitudeModel>(motion: &M, physics: &Physics, x: &M::State) -> M::State {
+    let env = motion.environment(&physics.model, x);
+    let control = motion.control_at(physics, x, &env);
+    motion.rates(physics, x, &env, &control)
+}
+
+/// `[attitude]`: which model flies, and the rigid body's transverse-jet gate (docs/model.md
+/// section 13).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AttitudeConfig {
+    pub model: AttitudeModelKind,
+    /// Half-width of the window in which the transverse jets may fire (rigid body only).
+    pub transverse_gate_rad: f64,
+}
+
+/// The orientation and body rates a sample carries when a model with a body flies.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyAttitude {
+    /// Body to the recording's local frame (x downrange, z up at the capsule), (w, i, j, k).
+    pub local_attitude: [f64; 4],
+    /// Body angular velocity (ω_x, ω_y, ω_z).
+    pub body_rates_rad_s: [f64; 3],
+}
+
+/// The models `attitude.model` can name, in the order `compare --models` flies them: adding
+/// a model is its file beside this one and one line here. Whoever needs the list (the
+/// simulation's model-erased `AnySim`) passes a macro that receives it.
+#[macro_export]
+#[doc(hidden)]
+macro_rules! with_attitude_models {
+    ($callback:ident) => {
+        $callback! {
+            Paper => $crate::motion::Paper,
+            RigidBody => $crate::motion::RigidBody,
+        }
+    };
+}
+
+/// Declares [`AttitudeModelKind`] from the registry.
+macro_rules! attitude_model_kinds {
+    ($($variant:ident => $model:path),+ $(,)?) => {
+        /// Which model flies (the value of `attitude.model`).
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+        #[serde(into = "String", try_from = "String")]
+        pub enum AttitudeModelKind {
+            $($variant),+
+        }
+
+        impl AttitudeModelKind {
+            pub const ALL: &'static [AttitudeModelKind] = &[$(AttitudeModelKind::$variant),+];
+
+            pub fn name(self) -> &'static str {
+                match self {
+                    $(AttitudeModelKind::$variant => <$model as AttitudeModel>::NAME),+
+                }
+            }
+
+            /// Whether the model's samples carry an orientation and body rates.
+            pub fn has_body(self) -> bool {
+                match self {
+                    $(AttitudeModelKind::$variant => <$model as AttitudeModel>::HAS_BODY),+
+                }
+            }
+        }
+    };
+}
+with_attitude_models!(attitude_model_kinds);
+
+impl AttitudeModelKind {
+    /// The paper's model, the default.
+    pub const DEFAULT: AttitudeModelKind = AttitudeModelKind::ALL[0];
+
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.iter().copied().find(|kind| kind.name() == name)
+    }
+
+    pub fn names() -> Vec<&'static str> {
+        Self::ALL.iter().map(|kind| kind.name()).collect()
+    }
+}
+
+impl Default for AttitudeModelKind {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+impl std::fmt::Display for AttitudeModelKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A name that is no attitude model.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown variant `{0}`, expected one of {list}", list = AttitudeModelKind::names().iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", "))]
+pub struct UnknownModel(pub String);
+
+impl From<AttitudeModelKind> for String {
+    fn from(kind: AttitudeModelKind) -> String {
+        kind.name().to_string()
+    }
+}
+
+impl TryFrom<String> for AttitudeModelKind {
+    type Error = UnknownModel;
+    fn try_from(name: String) -> Result<Self, UnknownModel> {
+        Self::from_name(&name).ok_or(UnknownModel(name))
+    }
+}

@@ -1,0 +1,48 @@
+//! What an operator (or a scenario event) can do to a running simulation.
+
+use crate::control::{ControlMode, JetFault, JetId};
+use crate::config::{KeyPath, SetValue};
+
+/// A command, applied at the step boundary where the simulation stands.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    /// Fail a jet off, make it stuck on, or restore it.
+    SetJetFault { jet: JetId, fault: JetFault },
+    /// Bellman law, off, or manual.
+    SetControl(ControlMode),
+    /// Change a scenario value (weights, step, tolerance, thrust, …).
+    Set { key: KeyPath, value: SetValue },
+    /// Manual mode: fire one jet for a duration.
+    Fire { jet: JetId, duration_ns: i64 },
+    /// Drop a mark with a note into the log.
+    Mark { note: String },
+}
+
+impl Command {
+    /// A one-line description for logs.
+    pub fn describe(&self) -> String {
+        match self {
+            Command::SetJetFault { jet, fault: JetFault::Nominal } => format!("jet {jet} restored"),
+            Command::SetJetFault { jet, fault } => format!("jet {jet} {}", fault.name()),
+            Command::SetControl(mode) => format!("control {}", mode.name()),
+            Command::Set { key, value } => format!("set {key} = {value}"),
+            Command::Fire { jet, duration_ns } => {
+                format!("manual pulse {jet} for {} ms", *duration_ns as f64 * 1e-6)
+            }
+            Command::Mark { note } => format!("mark: {note}"),
+        }
+    }
+}
+
+/// Why a command was refused (nothing changed).
+#[derive(Debug, thiserror::Error)]
+pub enum CommandError {
+    #[error("the run has ended")]
+    Ended,
+    #[error("manual pulses need control mode `manual` and pulse thrusters")]
+    NotManual,
+    #[error("a pulse must last at least 1 ns")]
+    EmptyPulse,
+    #[error("{0}")]
+    Invalid(String),
+}

@@ -1,0 +1,336 @@
+//! What a run reports at its end (docs/model.md section 10), as one serialisable record.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use super::{Sim, Status};
+use crate::config::Reconfigurable;
+use crate::motion::AttitudeModel;
+use crate::control::{ControlMode, JetId, ThrusterMode};
+use crate::integrate::seconds;
+
+/// Why a run ended (a failed run is `Failed` with an error instead).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EndReason {
+    Parachute,
+    Ground,
+    TimeLimit,
+    /// The operator quit before the flight's natural end (the console's `q`).
+    Quit,
+    /// A signal (Ctrl-C, SIGTERM…) stopped the run.
+    Interrupted,
+}
+
+impl EndReason {
+    pub fn describe(self) -> &'static str {
+        match self {
+            EndReason::Parachute => "parachute deploy",
+            EndReason::Ground => "ground reached",
+            EndReason::TimeLimit => "time limit reached",
+            EndReason::Quit => "the operator quit",
+            EndReason::Interrupted => "interrupted",
+        }
+    }
+}
+
+/// How a run stands in its summary: ended with a reason, failed, or still running.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunEnd {
+    Parachute,
+    Ground,
+    TimeLimit,
+    Quit,
+    Interrupted,
+    Failed,
+    Running,
+}
+
+impl RunEnd {
+    /// The name the JSON and the CSVs use (`time_limit`).
+    pub fn name(self) -> &'static str {
+        match self {
+            RunEnd::Parachute => "parachute",
+            RunEnd::Ground => "ground",
+            RunEnd::TimeLimit => "time_limit",
+            RunEnd::Quit => "quit",
+            RunEnd::Interrupted => "interrupted",
+            RunEnd::Failed => "failed",
+            RunEnd::Running => "running",
+        }
+    }
+}
+
+impl RunEnd {
+    pub const ALL: [RunEnd; 7] = [
+        RunEnd::Parachute,
+        RunEnd::Ground,
+        RunEnd::TimeLimit,
+        RunEnd::Quit,
+        RunEnd::Interrupted,
+        RunEnd::Failed,
+        RunEnd::Running,
+    ];
+
+    /// The end named `name` (as [`RunEnd::name`] spells it).
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|end| end.name() == name)
+    }
+}
+
+impl std::fmt::Display for RunEnd {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl From<EndReason> for RunEnd {
+    fn from(reason: EndReason) -> Self {
+        match reason {
+            EndReason::Parachute => RunEnd::Parachute,
+            EndReason::Ground => RunEnd::Ground,
+            EndReason::TimeLimit => RunEnd::TimeLimit,
+            EndReason::Quit => RunEnd::Quit,
+            EndReason::Interrupted => RunEnd::Interrupted,
+        }
+    }
+}
+
+/// One criterion at the end of the run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Criterion {
+    pub name: &'static str,
+    pub value: f64,
+    pub limit: f64,
+    pub met: bool,
+}
+
+impl Criterion {
+    /// A magnitude against its limit: the names say `|alpha|`, so the value is |x|.
+    fn at_most(name: &'static str, value: f64, limit: f64) -> Self {
+        let magnitude = value.abs();
+        Self { name, value: magnitude, limit, met: magnitude <= limit }
+    }
+
+    pub fn describe(&self) -> String {
+        let mark = if self.met { "ok" } else { "NOT MET" };
+        format!("{} {:.4} <= {} {mark}", self.name, self.value, self.limit)
+    }
+}
+
+/// The parachute envelope that real decelerators need (docs/model.md section 10).
+pub const DEPLOY_MACH_RANGE: (f64, f64) = (1.1, 2.2);
+pub const DEPLOY_DYNAMIC_PRESSURE_RANGE_PA: (f64, f64) = (250.0, 850.0);
+
+/// The end-of-run report.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    pub scenario: String,
+    pub end_reason: RunEnd,
+    pub error: Option<String>,
+    pub end_time_s: f64,
+    pub end_altitude_m: f64,
+    pub end_velocity_m_s: f64,
+    pub end_flight_path_angle_rad: f64,
+    pub mach_end: f64,
+    pub dynamic_pressure_end_pa: f64,
+    pub alpha_end_rad: f64,
+    pub omega_x_end_rad_s: f64,
+    pub theta_end_rad: f64,
+    /// The averaged prediction at the end; None under a law without linear gains.
+    pub alpha_avg_end_rad: Option<f64>,
+    pub omega_x_avg_end_rad_s: Option<f64>,
+    pub alpha_first_below_s: Option<f64>,
+    pub omega_x_first_below_s: Option<f64>,
+    pub alpha_settle_s: Option<f64>,
+    pub omega_x_settle_s: Option<f64>,
+    pub peak_dynamic_pressure_pa: f64,
+    pub peak_dynamic_pressure_at_s: f64,
+    pub peak_deceleration_g: f64,
+    pub peak_deceleration_at_s: f64,
+    pub peak_k_alpha: f64,
+    pub peak_k_omega: f64,
+    pub k_alpha_bound: f64,
+    pub k_alpha_bound_exceeded_at_s: Option<f64>,
+    pub phase_rate_too_slow_at_s: Option<f64>,
+    pub model_branch_left_at_s: Option<f64>,
+    pub pulses: BTreeMap<String, u64>,
+    /// Times each jet got stuck on (each also counted in `pulses`).
+    pub stuck_on_events: BTreeMap<String, u64>,
+    pub jet_on_time_s: BTreeMap<String, f64>,
+    pub propellant_kg_per_jet: BTreeMap<String, f64>,
+    pub propellant_kg: f64,
+    /// Demand the pulse modulator threw away (saturation, failed jets), per channel (N·m·s).
+    pub impulse_dropped_n_m_s: BTreeMap<String, f64>,
+    pub steps: u64,
+    pub rejected_steps: u64,
+    pub rhs_evaluations: u64,
+    pub integrator: String,
+    pub thrusters: ThrusterMode,
+    pub control: ControlMode,
+    /// `rigid_body` when the rigid-body attitude model flew (docs/model.md section 13); absent
+    /// for the paper model, whose JSON is as it always was.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub attitude_model: Option<&'static str>,
+    pub criteria_met: bool,
+    pub criteria: Vec<Criterion>,
+    pub warnings: Vec<String>,
+}
+
+fn at_s(t: Option<i64>) -> Option<f64> {
+    t.map(seconds)
+}
+
+impl Summary {
+    pub(super) fn of<M: AttitudeModel, S: Reconfigurable>(sim: &Sim<M, S>) -> Self {
+        let scenario = sim.config();
+        let x = sim.state();
+        let env = sim.environment();
+        let stats = sim.stats();
+        let counters = sim.counters();
+        let (end_reason, error) = match sim.status() {
+            Status::Running => (RunEnd::Running, None),
+            Status::Ended(reason) => (RunEnd::from(*reason), None),
+            Status::Failed(e) => (RunEnd::Failed, Some(e.to_string())),
+        };
+        let mach_end = sim.physics().model.mach(x);
+        let per_jet = |f: &dyn Fn(JetId) -> f64| -> BTreeMap<String, f64> {
+            JetId::ALL.iter().map(|&jet| (jet.name().to_string(), f(jet))).collect()
+        };
+        let criteria = criteria_of(sim, mach_end);
+        let at_parachute = *sim.status() == Status::Ended(EndReason::Parachute);
+        let criteria_met = at_parachute && criteria.iter().all(|c| c.met);
+        let mut summary = Summary {
+            scenario: scenario.name.clone(),
+            end_reason,
+            error,
+            end_time_s: sim.time_s(),
+            end_altitude_m: x.altitude_m,
+            end_velocity_m_s: x.velocity_m_s,
+            end_flight_path_angle_rad: x.flight_path_rad,
+            mach_end,
+            dynamic_pressure_end_pa: env.dynamic_pressure_pa,
+            alpha_end_rad: x.alpha_rad,
+            omega_x_end_rad_s: x.roll_rate_rad_s,
+            theta_end_rad: x.phase_rad,
+            alpha_avg_end_rad: sim.averaged().map(|a| a.alpha_rad),
+            omega_x_avg_end_rad_s: sim.averaged().map(|a| a.omega_x_rad_s),
+            alpha_first_below_s: at_s(stats.alpha.first_below_ns),
+            omega_x_first_below_s: at_s(stats.omega_x.first_below_ns),
+            alpha_settle_s: at_s(stats.alpha.below_since_ns),
+            omega_x_settle_s: at_s(stats.omega_x.below_since_ns),
+            peak_dynamic_pressure_pa: stats.dynamic_pressure_pa.value,
+            peak_dynamic_pressure_at_s: seconds(stats.dynamic_pressure_pa.at_ns),
+            peak_deceleration_g: stats.deceleration_g.value,
+            peak_deceleration_at_s: seconds(stats.deceleration_g.at_ns),
+            peak_k_alpha: stats.k_alpha.value,
+            peak_k_omega: stats.k_omega.value,
+            k_alpha_bound: scenario.k_alpha_bound,
+            k_alpha_bound_exceeded_at_s: at_s(stats.k_alpha_bound_exceeded_ns),
+            phase_rate_too_slow_at_s: at_s(stats.phase_rate_too_slow_ns),
+            model_branch_left_at_s: at_s(stats.model_branch_left_ns),
+            pulses: JetId::ALL
+                .iter()
+                .map(|&jet| (jet.name().to_string(), sim.jets().get(jet).pulses))
+                .collect(),
+            stuck_on_events: JetId::ALL
+                .iter()
+                .map(|&jet| (jet.name().to_string(), sim.jets().get(jet).stuck_events))
+                .collect(),
+            jet_on_time_s: per_jet(&|jet| seconds(sim.jets().get(jet).on_ns)),
+            propellant_kg_per_jet: per_jet(&|jet| sim.propellant_kg_of(jet)),
+            propellant_kg: sim.propellant_kg(),
+            impulse_dropped_n_m_s: crate::control::Channel::ALL
+                .iter()
+                .map(|&c| (c.name().to_string(), sim.pulse_channels()[c.index()].dropped_n_m_s))
+                .collect(),
+            steps: counters.steps,
+            rejected_steps: counters.rejected_steps,
+            rhs_evaluations: counters.rhs_evaluations,
+            integrator: describe_integrator(sim),
+            thrusters: sim.config().thrusters.mode,
+            control: sim.control_mode(),
+            attitude_model: match sim.config().attitude.model {
+                crate::motion::AttitudeModelKind::Paper => None,
+                model => Some(model.name()),
+            },
+            criteria_met,
+            criteria,
+            warnings: Vec::new(),
+        };
+        summary.warnings = warnings_of(&summary, at_parachute);
+        summary
+    }
+}
+
+fn describe_integrator<M: AttitudeModel, S: Reconfigurable>(sim: &Sim<M, S>) -> String {
+    let config = &sim.config().integrator;
+    match config.method {
+        crate::integrate::Method::Variable => format!(
+            "variable Euler, rtol {:e}, atol {:e}, h in [{}, {}] s",
+            config.tolerance.rtol,
+            config.tolerance.atol,
+            seconds(config.min_step_ns),
+            seconds(config.max_step_ns)
+        ),
+        method => format!(
+            "{} h = {} s",
+            if method == crate::integrate::Method::Rk4 { "RK4" } else { "fixed Euler" },
+            seconds(config.step_ns)
+        ),
+    }
+}
+
+fn criteria_of<M: AttitudeModel, S: Reconfigurable>(sim: &Sim<M, S>, mach_end: f64) -> Vec<Criterion> {
+    let c = &sim.config().criteria;
+    let x = sim.state();
+    let mut list = vec![
+        Criterion::at_most("|alpha| rad", x.alpha_rad, c.alpha_max_rad),
+        Criterion::at_most("|omega_x| rad/s", x.roll_rate_rad_s, c.omega_x_max_rad_s),
+    ];
+    if let Some(limit) = c.deploy_mach_max {
+        list.push(Criterion::at_most("Mach", mach_end, limit));
+    }
+    if let Some(limit) = c.deploy_dynamic_pressure_max_pa {
+        list.push(Criterion::at_most("q Pa", sim.environment().dynamic_pressure_pa, limit));
+    }
+    list
+}
+
+fn warnings_of(s: &Summary, at_parachute: bool) -> Vec<String> {
+    let mut warnings = Vec::new();
+    if at_parachute {
+        let (mach_low, mach_high) = DEPLOY_MACH_RANGE;
+        let (q_low, q_high) = DEPLOY_DYNAMIC_PRESSURE_RANGE_PA;
+        if !(mach_low..=mach_high).contains(&s.mach_end)
+            || !(q_low..=q_high).contains(&s.dynamic_pressure_end_pa)
+        {
+            warnings.push(format!(
+                "deploy far outside the parachute envelope: Mach {:.2} (needs about {mach_low}-{mach_high}), q {:.0} Pa (about {q_low}-{q_high})",
+                s.mach_end, s.dynamic_pressure_end_pa
+            ));
+        }
+    }
+    match s.end_reason {
+        RunEnd::TimeLimit => {
+            warnings.push(format!("time limit reached at H = {:.0} m before the parachute", s.end_altitude_m))
+        }
+        RunEnd::Ground => warnings.push("the run reached the ground".to_string()),
+        _ => {}
+    }
+    if let Some(t) = s.k_alpha_bound_exceeded_at_s {
+        warnings.push(format!(
+            "averaging assumption violated: k_alpha exceeded its bound {} at t = {t:.2} s (peak {:.2})",
+            s.k_alpha_bound, s.peak_k_alpha
+        ));
+    }
+    if let Some(t) = s.phase_rate_too_slow_at_s {
+        warnings.push(format!("averaging assumption violated: phase rate below eps*K from t = {t:.2} s"));
+    }
+    if let Some(t) = s.model_branch_left_at_s {
+        warnings.push(format!("model branch left (omega_x <= 0 or alpha < 0) at t = {t:.2} s"));
+    }
+    warnings
+}

@@ -1,0 +1,349 @@
+//! The journal of a flight: the scenario it flew (its full text and overrides, and which
+//! campaign run it was) and every operator command with the tick it took effect at, so that
+//! replaying it reproduces the flight bit for bit. Serialised as TOML (`*.journal.toml`).
+
+use serde::{Deserialize, Serialize};
+
+use descent_core::sim::{Command, EndReason, Expected, JournalEntry, ReplayError, Replayer};
+use descent_core::control::{ControlMode, JetFault, JetId};
+use crate::{KeyPath, Override, Scenario, ScenarioError, Source};
+
+/// Version of the journal format.
+pub const JOURNAL_VERSION: u32 = 1;
+
+/// A journal as written to disk.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Journal {
+    pub version: u32,
+    /// The scenario's name (for messages).
+    pub scenario: String,
+    /// Where the scenario came from: `built-in:NAME` or the file's path.
+    pub origin: String,
+    /// The `--set` overrides the flight started with, as typed.
+    #[serde(default)]
+    pub overrides: Vec<String>,
+    /// When the flight was flown (UTC, RFC 3339), for people.
+    #[serde(default)]
+    pub created: String,
+    /// The tick a signal (Ctrl-C, SIGTERM…) stopped the flight at, before its natural end.
+    pub interrupted_at_ns: Option<i64>,
+    /// The tick the operator quit at, before the flight's natural end.
+    #[serde(default)]
+    pub quit_at_ns: Option<i64>,
+    /// The rewinds of the flight, in order: the commands here are the final flight's.
+    #[serde(default, rename = "rewind")]
+    pub rewinds: Vec<Rewind>,
+    /// The scenario file's text, so the journal replays without it.
+    pub scenario_toml: String,
+    /// The campaign run flown (`descent run --seed S --run-index K`): its drawn values and
+    /// jet faults are in neither `scenario_toml` nor `overrides`, so a replay draws them
+    /// again. Absent from journals of other flights (and from those of older builds).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub campaign: Option<CampaignRun>,
+    /// How the flight ended, so a replay can check itself against it.
+    pub expected: Option<Expected>,
+    #[serde(default, rename = "command")]
+    pub commands: Vec<JournalLine>,
+}
+
+/// A rewind: at `from_ns` the operator went back to `to_ns`; the commands after `to_ns`
+/// (`discarded` of them) were dropped and the flight was flown on from there.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Rewind {
+    pub from_ns: i64,
+    pub to_ns: i64,
+    pub discarded: usize,
+}
+
+/// Which run of which campaign a journal's flight flew.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CampaignRun {
+    #[serde(with = "wide")]
+    pub seed: u64,
+    #[serde(with = "wide")]
+    pub run_index: u64,
+}
+
+/// A u64 in TOML, whose integers are i64: as an integer when it fits, else as its decimal
+/// text (a master seed may be any u64).
+mod wide {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    #[derive(Serialize, Deserialize)]
+    #[serde(untagged)]
+    enum Wide {
+        Integer(i64),
+        Text(String),
+    }
+
+    pub fn serialize<S: Serializer>(value: &u64, serializer: S) -> Result<S::Ok, S::Error> {
+        match i64::try_from(*value) {
+            Ok(small) => Wide::Integer(small),
+            Err(_) => Wide::Text(value.to_string()),
+        }
+        .serialize(serializer)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<u64, D::Error> {
+        match Wide::deserialize(deserializer)? {
+            Wide::Integer(small) => u64::try_from(small).map_err(serde::de::Error::custom),
+            Wide::Text(text) => text.parse().map_err(serde::de::Error::custom),
+        }
+    }
+}
+
+/// One command in the journal (`deny_unknown_fields` does not combine with the flattened
+/// action, so unknown keys of a command line are ignored).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JournalLine {
+    pub t_ns: i64,
+    #[serde(flatten)]
+    pub action: Action,
+}
+
+/// A command as the journal spells it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "action", rename_all = "snake_case")]
+pub enum Action {
+    JetFault { jet: String, fault: FaultName },
+    Control { mode: ControlMode },
+    Set { key: String, value: toml::Value },
+    Fire { jet: String, duration_ns: i64 },
+    Mark { note: String },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FaultName {
+    Nominal,
+    FailedOff,
+    StuckOn,
+}
+
+impl From<JetFault> for FaultName {
+    fn from(fault: JetFault) -> Self {
+        match fault {
+            JetFault::Nominal => FaultName::Nominal,
+            JetFault::FailedOff => FaultName::FailedOff,
+            JetFault::StuckOn => FaultName::StuckOn,
+        }
+    }
+}
+
+impl From<FaultName> for JetFault {
+    fn from(fault: FaultName) -> Self {
+        match fault {
+            FaultName::Nominal => JetFault::Nominal,
+            FaultName::FailedOff => JetFault::FailedOff,
+            FaultName::StuckOn => JetFault::StuckOn,
+        }
+    }
+}
+
+impl From<&Command> for Action {
+    fn from(command: &Command) -> Self {
+        match command {
+            Command::SetJetFault { jet, fault } => {
+                Action::JetFault { jet: jet.name().into(), fault: (*fault).into() }
+            }
+            Command::SetControl(mode) => Action::Control { mode: *mode },
+            Command::Set { key, value } => {
+                Action::Set { key: key.to_string(), value: crate::doc::parse_value(value.as_str()) }
+            }
+            Command::Fire { jet, duration_ns } => {
+                Action::Fire { jet: jet.name().into(), duration_ns: *duration_ns }
+            }
+            Command::Mark { note } => Action::Mark { note: note.clone() },
+        }
+    }
+}
+
+/// A journal line that names no command.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct LineError(pub String);
+
+/// Why a journal cannot be replayed.
+#[derive(Debug, thiserror::Error)]
+pub enum JournalError {
+    #[error("not a journal: {0}")]
+    Format(String),
+    #[error("journal version {0} is not supported (this build reads version {JOURNAL_VERSION})")]
+    Version(u32),
+    #[error("command {index} (t = {t_ns} ns): {message}")]
+    Command { index: usize, t_ns: i64, message: String },
+    #[error("the journal's scenario: {0}")]
+    Scenario(#[from] ScenarioError),
+}
+
+impl Action {
+    /// The command this line stands for.
+    pub fn to_command(&self) -> Result<Command, LineError> {
+        let jet =
+            |name: &str| JetId::from_name(name).ok_or_else(|| LineError(format!("unknown jet `{name}`")));
+        Ok(match self {
+            Action::JetFault { jet: name, fault } => {
+                Command::SetJetFault { jet: jet(name)?, fault: (*fault).into() }
+            }
+            Action::Control { mode } => Command::SetControl(*mode),
+            Action::Set { key, value } => Command::Set {
+                key: KeyPath::parse(key).map_err(|e| LineError(e.to_string()))?,
+                value: crate::set_value(value),
+            },
+            Action::Fire { jet: name, duration_ns } => {
+                Command::Fire { jet: jet(name)?, duration_ns: *duration_ns }
+            }
+            Action::Mark { note } => Command::Mark { note: note.clone() },
+        })
+    }
+}
+
+impl Journal {
+    /// An empty journal for a flight of `scenario`, as the flight starts (a scenario changed
+    /// by `set` commands during the flight carries them as overrides: not what to replay).
+    /// A campaign run keeps its base's overrides and its seed and index: the draw's own
+    /// overrides are drawn again on replay, with the faults they come with.
+    pub fn new(scenario: &Scenario, created: String) -> Self {
+        let own = scenario.case.map_or(scenario.overrides.len(), |c| c.base_overrides);
+        Self {
+            version: JOURNAL_VERSION,
+            scenario: scenario.config.name.clone(),
+            origin: scenario.source.label(),
+            overrides: scenario.overrides.iter().take(own).map(|o| o.text.clone()).collect(),
+            created,
+            interrupted_at_ns: None,
+            quit_at_ns: None,
+            rewinds: Vec::new(),
+            scenario_toml: scenario.source.text.clone(),
+            campaign: scenario.case.map(|c| CampaignRun { seed: c.seed, run_index: c.run_index }),
+            expected: None,
+            commands: Vec::new(),
+        }
+    }
+
+    /// Takes over a simulation's journal entries.
+    pub fn record(&mut self, entries: &[JournalEntry]) {
+        self.commands =
+            entries.iter().map(|e| JournalLine { t_ns: e.t_ns, action: Action::from(&e.command) }).collect();
+    }
+
+    pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
+        let body = toml::to_string(self)?;
+        Ok(format!(
+            "# descent flight journal: replay it with `descent replay FILE` (headless) or\n# `descent run --replay FILE` (in the console).\n{body}"
+        ))
+    }
+
+    pub fn from_toml(text: &str) -> Result<Self, JournalError> {
+        let journal: Journal =
+            toml::from_str(text).map_err(|e| JournalError::Format(e.message().to_string()))?;
+        if journal.version != JOURNAL_VERSION {
+            return Err(JournalError::Version(journal.version));
+        }
+        Ok(journal)
+    }
+
+    /// The scenario source this journal flew (its text, under its original label).
+    pub fn source(&self) -> Source {
+        let origin = match self.origin.strip_prefix("built-in:") {
+            Some(name) => match crate::builtin::scenario(name) {
+                Some(b) => crate::Origin::Builtin(b.name),
+                None => crate::Origin::File(self.origin.clone().into()),
+            },
+            None => crate::Origin::File(self.origin.clone().into()),
+        };
+        Source { origin, text: self.scenario_toml.clone() }
+    }
+
+    /// The overrides, parsed.
+    pub fn parsed_overrides(&self) -> Result<Vec<Override>, JournalError> {
+        self.overrides
+            .iter()
+            .map(|o| Override::parse(o).map_err(|e| JournalError::Format(format!("override `{o}`: {e}"))))
+            .collect()
+    }
+
+    /// The commands, parsed, with their ticks.
+    pub fn parsed_commands(&self) -> Result<Vec<(i64, Command)>, JournalError> {
+        let mut previous = 0;
+        self.commands
+            .iter()
+            .enumerate()
+            .map(|(index, line)| {
+                let fail = |message: String| JournalError::Command { index, t_ns: line.t_ns, message };
+                if line.t_ns < previous {
+                    return Err(fail("commands must be in time order".into()));
+                }
+                previous = line.t_ns;
+                line.action.to_command().map(|c| (line.t_ns, c)).map_err(|e| fail(e.to_string()))
+            })
+            .collect()
+    }
+
+    /// What replays the journal on a flight of its scenario: its commands at their ticks, the
+    /// early stop (a quit, a signal) where the flown flight had one, and the end to check.
+    pub fn replayer(&self) -> Result<Replayer, JournalError> {
+        let stop = self
+            .quit_at_ns
+            .map(|t| (t, EndReason::Quit))
+            .or(self.interrupted_at_ns.map(|t| (t, EndReason::Interrupted)));
+        Ok(Replayer::new(self.parsed_commands()?, stop, self.expected.clone()))
+    }
+}
+
+impl From<ReplayError> for JournalError {
+    fn from(e: ReplayError) -> Self {
+        JournalError::Command { index: e.index, t_ns: e.t_ns, message: e.message }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use descent_core::config::SetValue;
+    use descent_core::integrate::ticks;
+
+    fn scenario() -> Scenario {
+        crate::load("bakry2022", &[Override::parse("end.max_time_s=60").unwrap()]).unwrap()
+    }
+
+    #[test]
+    fn a_journal_round_trips_through_toml() {
+        let mut sim = descent_core::sim::AnySim::new(scenario());
+        sim.advance_to(ticks(3.0), &mut ());
+        sim.apply(Command::SetControl(ControlMode::Manual), &mut ()).unwrap();
+        sim.apply(Command::Fire { jet: JetId::RollMinus, duration_ns: 50_000_000 }, &mut ()).unwrap();
+        sim.apply(Command::SetJetFault { jet: JetId::TransversePlus, fault: JetFault::StuckOn }, &mut ())
+            .unwrap();
+        let set =
+            Command::Set { key: KeyPath::parse("control.a_alpha").unwrap(), value: SetValue::new("8.0") };
+        sim.apply(set, &mut ()).unwrap();
+        sim.apply(Command::Mark { note: "look \"here\"".into() }, &mut ()).unwrap();
+        let mut journal = Journal::new(sim.scenario(), "2026-12-12T00:00:00Z".into());
+        journal.record(sim.journal());
+        journal.interrupted_at_ns = Some(ticks(7.5));
+        let text = journal.to_toml().unwrap();
+        let back = Journal::from_toml(&text).unwrap();
+        assert_eq!(back, journal);
+        let commands = back.parsed_commands().unwrap();
+        assert_eq!(commands.len(), 5);
+        assert!(commands.iter().zip(sim.journal()).all(|((t, c), e)| *t == e.t_ns && *c == e.command));
+    }
+
+    #[test]
+    fn bad_journals_are_refused_with_a_reason() {
+        assert!(matches!(Journal::from_toml("x = 1"), Err(JournalError::Format(_))));
+        let mut journal = Journal::new(&scenario(), String::new());
+        journal.version = 99;
+        let text = journal.to_toml().unwrap();
+        assert!(matches!(Journal::from_toml(&text), Err(JournalError::Version(99))));
+        journal.version = JOURNAL_VERSION;
+        journal
+            .commands
+            .push(JournalLine { t_ns: 0, action: Action::Fire { jet: "roll".into(), duration_ns: 1 } });
+        assert!(journal.parsed_commands().unwrap_err().to_string().contains("unknown jet"));
+    }
+}

@@ -1,0 +1,254 @@
+//! The scenario file as written: serde structs that mirror the TOML one to one
+//! (`deny_unknown_fields`), before any range check. Defaults are the README's.
+
+use serde::{Deserialize, Serialize};
+
+use descent_core::control::{ControlMode, ThrusterMode};
+use descent_core::integrate::Method;
+use descent_core::motion::AttitudeModelKind;
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawScenario {
+    pub scenario: RawMeta,
+    pub planet: RawPlanet,
+    pub atmosphere: RawAtmosphere,
+    pub vehicle: RawVehicle,
+    pub aero: RawAero,
+    pub asymmetry: RawAsymmetry,
+    pub entry: RawEntry,
+    pub control: RawControl,
+    pub thrusters: RawThrusters,
+    pub integrator: RawIntegrator,
+    pub end: RawEnd,
+    pub criteria: RawCriteria,
+    #[serde(default)]
+    pub events: Vec<RawEvent>,
+    #[serde(default)]
+    pub output: RawOutput,
+    #[serde(default)]
+    pub attitude: RawAttitude,
+    /// Monte Carlo dispersions (checked by the campaign driver, which owns their meaning).
+    #[serde(default)]
+    pub dispersions: Option<toml::Table>,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawMeta {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawPlanet {
+    pub radius_m: f64,
+    pub surface_gravity_m_s2: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum AtmosphereModel {
+    #[default]
+    Table,
+    Exponential,
+    Glenn,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawAtmosphere {
+    #[serde(default)]
+    pub model: AtmosphereModel,
+    /// CSV path relative to the scenario file's folder (`table` model).
+    pub table: Option<String>,
+    /// ρ0 of the `exponential` model.
+    pub surface_density_kg_m3: Option<f64>,
+    /// H_s of the `exponential` model.
+    pub scale_height_m: Option<f64>,
+    /// Constant temperature for the speed of sound of the `exponential` model.
+    pub temperature_k: Option<f64>,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawVehicle {
+    pub mass_kg: f64,
+    pub base_radius_m: f64,
+    pub length_m: f64,
+    pub inertia_axial_kg_m2: f64,
+    pub inertia_transverse_kg_m2: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawAero {
+    pub cx1: f64,
+    pub cy1: f64,
+    pub mz1: f64,
+    pub mz10: f64,
+    #[serde(default)]
+    pub my0_shape: f64,
+    #[serde(default)]
+    pub mz0_shape: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawAsymmetry {
+    pub dy: f64,
+    pub dz: f64,
+    pub epsilon: f64,
+    pub k_alpha_bound: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawEntry {
+    pub velocity_m_s: f64,
+    pub altitude_m: f64,
+    pub flight_path_angle_rad: f64,
+    pub alpha_rad: f64,
+    pub phase_rad: f64,
+    pub roll_rate_rad_s: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawControl {
+    pub law: ControlMode,
+    /// The laws' own keys (the Bellman weights, `[control.deadband]`…) are read by
+    /// `scenario::laws` from each law's declared parameters.
+    pub period_s: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawThrusters {
+    #[serde(default = "default_thruster_mode")]
+    pub mode: ThrusterMode,
+    pub min_on_s: f64,
+    pub isp_s: f64,
+    pub roll: RawJetPair,
+    pub transverse: RawJetPair,
+}
+
+fn default_thruster_mode() -> ThrusterMode {
+    ThrusterMode::Pulse
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawJetPair {
+    pub thrust_n: f64,
+    pub arm_m: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawIntegrator {
+    #[serde(default = "default_method")]
+    pub method: Method,
+    pub step_s: f64,
+    #[serde(default = "default_rtol")]
+    pub rtol: f64,
+    #[serde(default = "default_atol")]
+    pub atol: f64,
+    #[serde(default = "default_min_step")]
+    pub min_step_s: f64,
+    #[serde(default = "default_max_step")]
+    pub max_step_s: f64,
+}
+
+fn default_method() -> Method {
+    Method::Fixed
+}
+fn default_rtol() -> f64 {
+    1e-6
+}
+fn default_atol() -> f64 {
+    1e-9
+}
+fn default_min_step() -> f64 {
+    1e-6
+}
+fn default_max_step() -> f64 {
+    0.1
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawEnd {
+    pub parachute_altitude_m: f64,
+    pub max_time_s: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawCriteria {
+    pub alpha_max_rad: f64,
+    pub omega_x_max_rad_s: f64,
+    pub settle_alpha_rad: f64,
+    pub settle_omega_x_rad_s: f64,
+    pub deploy_mach_max: Option<f64>,
+    pub deploy_dynamic_pressure_max_pa: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EventKind {
+    FailOff,
+    StuckOn,
+    Restore,
+    ControlOff,
+    ControlOn,
+    Set,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawEvent {
+    pub time_s: f64,
+    pub action: EventKind,
+    pub jet: Option<String>,
+    pub key: Option<String>,
+    pub value: Option<toml::Value>,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawOutput {
+    #[serde(default = "default_sample_every")]
+    pub sample_every_s: f64,
+}
+
+fn default_sample_every() -> f64 {
+    0.1
+}
+
+impl Default for RawOutput {
+    fn default() -> Self {
+        Self { sample_every_s: default_sample_every() }
+    }
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawAttitude {
+    #[serde(default)]
+    pub model: AttitudeModelKind,
+    #[serde(default = "default_transverse_gate")]
+    pub transverse_gate_rad: f64,
+}
+
+fn default_transverse_gate() -> f64 {
+    0.5
+}
+
+impl Default for RawAttitude {
+    fn default() -> Self {
+        Self { model: AttitudeModelKind::DEFAULT, transverse_gate_rad: default_transverse_gate() }
+    }
+}

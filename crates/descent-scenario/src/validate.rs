@@ -1,0 +1,561 @@
+//! Raw → checked: deserialises the document, range-checks every value and collects every
+//! problem with its key path, then locates each in the file or the override it came from.
+
+use std::sync::Arc;
+
+use super::checker::Checker;
+use super::doc;
+use descent_core::config::{KeyPath, Segment};
+use super::error::{NotAllowed, TableReadError, cap_echo};
+use super::raw::{AtmosphereModel, EventKind, RawScenario};
+use super::{Location, Override, Problem, Scenario, ScenarioError, Source};
+use descent_core::config::{Config, Criteria, EndConfig, Event, EventAction, IntegratorConfig};
+use descent_core::control::{ControlConfig, JetPair, Thrusters};
+use descent_core::motion::AttitudeConfig;
+use descent_core::control::{JetId, ThrusterMode};
+use descent_core::integrate::{Method, Tolerance, ticks};
+use descent_core::model::atmosphere::GLENN_CEILING_M;
+use descent_core::model::{Aero, Atmosphere, AtmosphereTable, Model, Planet, State, Vehicle};
+
+/// How the atmosphere table is obtained.
+pub(super) enum TableSource<'a> {
+    /// Read and parse it (first load).
+    Read(&'a dyn Fn(&str) -> Result<String, TableReadError>),
+    /// Already loaded (a `set` during a run cannot change the atmosphere).
+    Loaded(Option<Arc<AtmosphereTable>>),
+}
+
+pub(super) fn build(
+    source: Arc<Source>,
+    overrides: Vec<Override>,
+    tables: TableSource<'_>,
+    check_events: bool,
+) -> Result<Scenario, ScenarioError> {
+    let doc: toml::Table = toml::from_str(&source.text).map_err(|e| {
+        let (line, column) = doc::line_column(&source.text, e.span().map_or(0, |s| s.start));
+        ScenarioError::Syntax {
+            origin: source.label(),
+            line,
+            column,
+            message: e.message().trim().to_string(),
+        }
+    })?;
+    build_from(source, overrides.clone(), overrides, doc, tables, check_events)
+}
+
+/// A scenario `set` during a run: the base's document (its events left out: they are
+/// frozen during a run and were checked at load) with one more value, checked again. Its
+/// cost does not grow with the number of events or of earlier sets.
+pub(super) fn rebuild(base: &Scenario, set: Override) -> Result<Scenario, ScenarioError> {
+    let doc = base.doc.clone();
+    let mut scenario = build_from(
+        base.source.clone(),
+        base.overrides.clone(),
+        vec![set],
+        doc,
+        TableSource::Loaded(base.table.clone()),
+        false,
+    )?;
+    scenario.config.events = base.config.events.clone();
+    scenario.events_doc = base.events_doc.clone();
+    scenario.case = base.case;
+    Ok(scenario)
+}
+
+/// Applies `apply` to `doc` and checks the result; `overrides` is what the scenario keeps
+/// as its own overrides (problems are located at the last one that touches the key).
+fn build_from(
+    source: Arc<Source>,
+    overrides: Vec<Override>,
+    apply: Vec<Override>,
+    mut doc: toml::Table,
+    tables: TableSource<'_>,
+    check_events: bool,
+) -> Result<Scenario, ScenarioError> {
+    let origin = source.label();
+    let locating: Vec<&Override> = overrides.iter().chain(&apply).collect();
+    let locate = |key: &KeyPath| -> Location {
+        let key_text = key.to_string();
+        if let Some(o) = locating.iter().rev().find(|o| {
+            let set = o.path.to_string();
+            key_text == set
+                || key_text.starts_with(&format!("{set}."))
+                || set.starts_with(&format!("{key_text}."))
+        }) {
+            return Location::Override(o.text.clone());
+        }
+        match doc::locate(&source.text, key) {
+            Some((line, column)) => Location::File { line, column },
+            None => Location::Unknown,
+        }
+    };
+    let invalid = |problems: Vec<(KeyPath, String)>| ScenarioError::Invalid {
+        origin: origin.clone(),
+        problems: problems
+            .into_iter()
+            .map(|(key, message)| {
+                let (key, message) = name_missing_section(key, message);
+                Problem {
+                    location: locate(&key),
+                    key: cap_echo(&key.to_string()),
+                    message: cap_echo(&message),
+                }
+            })
+            .collect(),
+    };
+
+    for o in &apply {
+        doc::set(&mut doc, &o.path, o.value.clone())
+            .map_err(|e| invalid(vec![(o.path.clone(), e.to_string())]))?;
+    }
+    // The laws' keys are checked by the laws' own rules (`laws`), not by serde.
+    let mut fixed = doc.clone();
+    super::laws::strip(&mut fixed);
+    let raw: RawScenario = serde_path_to_error::deserialize(toml::Value::Table(fixed)).map_err(|e| {
+        let key = doc::key_path_of(e.path());
+        invalid(vec![(key, e.inner().message().trim().replace("expected f64", "expected a number"))])
+    })?;
+
+    let mut checker = Checker::default();
+    let table = match (&raw.atmosphere.model, tables) {
+        (AtmosphereModel::Table, TableSource::Read(read)) => load_table(&raw, read, &mut checker),
+        (AtmosphereModel::Table, TableSource::Loaded(table)) => table,
+        _ => None,
+    };
+    let scenario = check(&raw, table, &mut checker, source.clone(), overrides.clone(), doc.clone());
+    if check_events && let Some(scenario) = &scenario {
+        check_set_events(scenario, &mut checker);
+    }
+    match scenario {
+        Some(scenario) if checker.problems.is_empty() => {
+            // Dispersions are part of the scenario: a spread that cannot be drawn is a load
+            // error wherever the scenario is loaded, not a campaign's surprise. (Only at the
+            // first load: a campaign run's drawn values or a set during a run leave them as
+            // they were checked, and checking them again per run would cost a campaign time.)
+            if check_events && scenario.dispersions.is_some() {
+                super::dispersion::Dispersions::parse(&scenario)?;
+            }
+            Ok(scenario)
+        }
+        _ => Err(invalid(checker.problems)),
+    }
+}
+
+fn load_table(
+    raw: &RawScenario,
+    read: &dyn Fn(&str) -> Result<String, TableReadError>,
+    checker: &mut Checker,
+) -> Option<Arc<AtmosphereTable>> {
+    let key = KeyPath::parse("atmosphere.table").ok()?;
+    let Some(name) = &raw.atmosphere.table else {
+        checker.problem(&key, "the `table` model needs a CSV path (relative to the scenario's folder)");
+        return None;
+    };
+    let text = match read(name) {
+        Ok(text) => text,
+        Err(message) => {
+            checker.problem(&key, format!("cannot read `{name}`: {message}"));
+            return None;
+        }
+    };
+    match super::table::read_table(&text) {
+        Ok(table) => Some(Arc::new(table)),
+        Err(e) => {
+            checker.problem(&key, format!("`{name}`: {e}"));
+            None
+        }
+    }
+}
+
+fn key(text: &str) -> KeyPath {
+    KeyPath::parse(text).unwrap_or_default()
+}
+
+/// Range-checks everything; returns the scenario when the raw values could be assembled
+/// (problems may still have been found).
+fn check(
+    raw: &RawScenario,
+    table: Option<Arc<AtmosphereTable>>,
+    c: &mut Checker,
+    source: Arc<Source>,
+    overrides: Vec<Override>,
+    doc: toml::Table,
+) -> Option<Scenario> {
+    let planet = Planet {
+        radius_m: c.positive("planet", "radius_m", raw.planet.radius_m),
+        surface_gravity_m_s2: c.positive("planet", "surface_gravity_m_s2", raw.planet.surface_gravity_m_s2),
+    };
+    let v = &raw.vehicle;
+    let vehicle = Vehicle {
+        mass_kg: c.positive("vehicle", "mass_kg", v.mass_kg),
+        base_radius_m: c.positive("vehicle", "base_radius_m", v.base_radius_m),
+        length_m: c.positive("vehicle", "length_m", v.length_m),
+        inertia_axial_kg_m2: c.positive("vehicle", "inertia_axial_kg_m2", v.inertia_axial_kg_m2),
+        inertia_transverse_kg_m2: c.positive(
+            "vehicle",
+            "inertia_transverse_kg_m2",
+            v.inertia_transverse_kg_m2,
+        ),
+    };
+    let a = &raw.aero;
+    let s = &raw.asymmetry;
+    let aero = Aero {
+        cx1: c.non_negative("aero", "cx1", a.cx1),
+        cy1: c.finite("aero", "cy1", a.cy1),
+        mz1: c.negative("aero", "mz1", a.mz1),
+        mz10: c.negative("aero", "mz10", a.mz10),
+        my0_shape: c.finite("aero", "my0_shape", a.my0_shape),
+        mz0_shape: c.finite("aero", "mz0_shape", a.mz0_shape),
+        dy: c.finite("asymmetry", "dy", s.dy),
+        dz: c.finite("asymmetry", "dz", s.dz),
+    };
+    let epsilon = c.positive("asymmetry", "epsilon", s.epsilon);
+    let k_alpha_bound = c.positive("asymmetry", "k_alpha_bound", s.k_alpha_bound);
+
+    let e = &raw.entry;
+    let entry = State {
+        velocity_m_s: c.within(
+            "entry",
+            "velocity_m_s",
+            e.velocity_m_s,
+            (1e-3, MAX_ENTRY_SPEED_M_S),
+            "no Mars entry is faster; the escape speed is 5 km/s",
+        ),
+        flight_path_rad: c.require(
+            "entry",
+            "flight_path_angle_rad",
+            e.flight_path_angle_rad,
+            e.flight_path_angle_rad.abs() < std::f64::consts::FRAC_PI_2,
+            "within (−π/2, π/2)",
+        ),
+        altitude_m: c.finite("entry", "altitude_m", e.altitude_m),
+        roll_rate_rad_s: c.finite("entry", "roll_rate_rad_s", e.roll_rate_rad_s),
+        alpha_rad: c.require(
+            "entry",
+            "alpha_rad",
+            e.alpha_rad,
+            (0.0..=std::f64::consts::PI).contains(&e.alpha_rad),
+            "within [0, π] (a spatial angle of attack)",
+        ),
+        phase_rad: c.finite("entry", "phase_rad", e.phase_rad),
+    };
+
+    let end = EndConfig {
+        parachute_altitude_m: c.non_negative("end", "parachute_altitude_m", raw.end.parachute_altitude_m),
+        max_time_ns: c.duration_ns("end", "max_time_s", raw.end.max_time_s),
+    };
+    if entry.altitude_m.is_finite() && entry.altitude_m <= end.parachute_altitude_m {
+        c.problem(
+            &key("entry.altitude_m"),
+            format!(
+                "{}: must be above end.parachute_altitude_m = {}",
+                entry.altitude_m, end.parachute_altitude_m
+            ),
+        );
+    }
+
+    let atmosphere = check_atmosphere(raw, table.clone(), entry.altitude_m, end.parachute_altitude_m, c)?;
+
+    let control = ControlConfig {
+        mode: raw.control.law,
+        law_values: super::laws::check(&doc, c),
+        period_ns: c.duration_ns("control", "period_s", raw.control.period_s),
+    };
+    if control.mode == descent_core::control::ControlMode::Manual {
+        let laws: Vec<&str> = descent_core::control::LawKind::ALL.iter().map(|k| k.name()).collect();
+        c.problem(
+            &key("control.law"),
+            format!("must be one of {}, off (manual control is for the console)", laws.join(", ")),
+        );
+    }
+
+    let t = &raw.thrusters;
+    let pair = |c: &mut Checker, name: &str, p: &super::raw::RawJetPair| JetPair {
+        thrust_n: c.positive(&format!("thrusters.{name}"), "thrust_n", p.thrust_n),
+        arm_m: c.positive(&format!("thrusters.{name}"), "arm_m", p.arm_m),
+    };
+    let thrusters = Thrusters {
+        mode: t.mode,
+        min_on_ns: {
+            c.non_negative("thrusters", "min_on_s", t.min_on_s);
+            ticks(t.min_on_s.max(0.0))
+        },
+        isp_s: c.positive("thrusters", "isp_s", t.isp_s),
+        roll: pair(c, "roll", &t.roll),
+        transverse: pair(c, "transverse", &t.transverse),
+    };
+    if t.mode == ThrusterMode::Pulse && t.min_on_s.is_finite() && t.min_on_s > raw.control.period_s {
+        c.problem(
+            &key("thrusters.min_on_s"),
+            format!("{}: must not exceed control.period_s = {}", t.min_on_s, raw.control.period_s),
+        );
+    }
+
+    let attitude = check_attitude(raw, c);
+    let integrator = check_integrator(raw, c);
+    let cr = &raw.criteria;
+    let criteria = Criteria {
+        alpha_max_rad: c.non_negative("criteria", "alpha_max_rad", cr.alpha_max_rad),
+        omega_x_max_rad_s: c.non_negative("criteria", "omega_x_max_rad_s", cr.omega_x_max_rad_s),
+        settle_alpha_rad: c.non_negative("criteria", "settle_alpha_rad", cr.settle_alpha_rad),
+        settle_omega_x_rad_s: c.non_negative("criteria", "settle_omega_x_rad_s", cr.settle_omega_x_rad_s),
+        deploy_mach_max: cr.deploy_mach_max.map(|v| c.positive("criteria", "deploy_mach_max", v)),
+        deploy_dynamic_pressure_max_pa: cr
+            .deploy_dynamic_pressure_max_pa
+            .map(|v| c.positive("criteria", "deploy_dynamic_pressure_max_pa", v)),
+    };
+    let sample_every_ns = {
+        c.non_negative("output", "sample_every_s", raw.output.sample_every_s);
+        ticks(raw.output.sample_every_s.max(0.0))
+    };
+    let events = check_events(raw, end.max_time_ns, c);
+
+    let config = Config {
+        name: raw.scenario.name.clone(),
+        model: Model::new(planet, vehicle, aero, atmosphere, epsilon),
+        k_alpha_bound,
+        entry,
+        control,
+        thrusters,
+        attitude,
+        integrator,
+        end,
+        criteria,
+        events: Arc::new(events),
+        sample_every_ns,
+    };
+    Some(Scenario {
+        config,
+        description: raw.scenario.description.clone(),
+        dispersions: raw.dispersions.clone(),
+        source,
+        events_doc: doc.get("events").cloned().map(Arc::new),
+        doc: without_events(doc),
+        overrides,
+        case: None,
+        table,
+    })
+}
+
+/// The fastest entry a scenario may give (m/s).
+const MAX_ENTRY_SPEED_M_S: f64 = 30_000.0;
+/// The tightest relative tolerance of the variable step: below it rounding alone makes
+/// every step fail and the step would grind at its minimum.
+const MIN_RTOL: f64 = 1e-12;
+
+/// A section missing from the file is reported at its own name, not at the empty path of
+/// the whole document.
+fn name_missing_section(key: KeyPath, message: String) -> (KeyPath, String) {
+    if !key.0.is_empty() {
+        return (key, message);
+    }
+    match message.strip_prefix("missing field `").and_then(|rest| rest.strip_suffix('`')) {
+        Some(section) => (KeyPath(vec![Segment::Key(section.into())]), "this section is missing".into()),
+        None => (KeyPath(vec![Segment::Key("(document)".into())]), message),
+    }
+}
+
+/// The document without its `[[events]]` (kept apart so a `set` during a run does not copy
+/// every event).
+fn without_events(mut doc: toml::Table) -> toml::Table {
+    doc.remove("events");
+    doc
+}
+
+/// `[attitude]`: the gate is a half-width in (0, π/2] (at π/2 the jets fire whatever the
+/// direction), docs/model.md section 13.
+fn check_attitude(raw: &RawScenario, c: &mut Checker) -> AttitudeConfig {
+    let a = &raw.attitude;
+    let transverse_gate_rad = c.require(
+        "attitude",
+        "transverse_gate_rad",
+        a.transverse_gate_rad,
+        a.transverse_gate_rad > 0.0 && a.transverse_gate_rad <= std::f64::consts::FRAC_PI_2,
+        "within (0, π/2]",
+    );
+    AttitudeConfig { model: a.model, transverse_gate_rad }
+}
+
+fn check_atmosphere(
+    raw: &RawScenario,
+    table: Option<Arc<AtmosphereTable>>,
+    entry_altitude_m: f64,
+    end_altitude_m: f64,
+    c: &mut Checker,
+) -> Option<Atmosphere> {
+    let at = &raw.atmosphere;
+    let unused = |c: &mut Checker, name: &str, present: bool, model: &str| {
+        if present {
+            c.problem(&key(&format!("atmosphere.{name}")), format!("is not used by the `{model}` model"));
+        }
+    };
+    match at.model {
+        AtmosphereModel::Table => {
+            unused(c, "surface_density_kg_m3", at.surface_density_kg_m3.is_some(), "table");
+            unused(c, "scale_height_m", at.scale_height_m.is_some(), "table");
+            unused(c, "temperature_k", at.temperature_k.is_some(), "table");
+            let table = table?;
+            let (low, high) = table.range_m();
+            if entry_altitude_m > high || end_altitude_m < low {
+                c.problem(
+                    &key("atmosphere.table"),
+                    format!(
+                        "the table covers {low} m to {high} m but the flight goes from {entry_altitude_m} m down to {end_altitude_m} m"
+                    ),
+                );
+            }
+            Some(Atmosphere::Table(table))
+        }
+        AtmosphereModel::Exponential => {
+            unused(c, "table", at.table.is_some(), "exponential");
+            let mut required = |name: &str, value: Option<f64>| match value {
+                Some(v) => c.positive("atmosphere", name, v),
+                None => {
+                    c.problem(
+                        &key(&format!("atmosphere.{name}")),
+                        "is required by the `exponential` model (> 0)",
+                    );
+                    1.0
+                }
+            };
+            Some(Atmosphere::Exponential {
+                surface_density_kg_m3: required("surface_density_kg_m3", at.surface_density_kg_m3),
+                scale_height_m: required("scale_height_m", at.scale_height_m),
+                temperature_k: match at.temperature_k {
+                    Some(v) => c.positive("atmosphere", "temperature_k", v),
+                    None => descent_core::model::atmosphere::DEFAULT_TEMPERATURE_K,
+                },
+            })
+        }
+        AtmosphereModel::Glenn => {
+            unused(c, "table", at.table.is_some(), "glenn");
+            unused(c, "surface_density_kg_m3", at.surface_density_kg_m3.is_some(), "glenn");
+            unused(c, "scale_height_m", at.scale_height_m.is_some(), "glenn");
+            unused(c, "temperature_k", at.temperature_k.is_some(), "glenn");
+            if entry_altitude_m > GLENN_CEILING_M {
+                c.problem(
+                    &key("entry.altitude_m"),
+                    format!(
+                        "{entry_altitude_m}: the `glenn` atmosphere is valid only up to {GLENN_CEILING_M} m (its temperature reaches 0 K at 112.5 km)"
+                    ),
+                );
+            }
+            Some(Atmosphere::Glenn)
+        }
+    }
+}
+
+fn check_integrator(raw: &RawScenario, c: &mut Checker) -> IntegratorConfig {
+    let i = &raw.integrator;
+    let config = IntegratorConfig {
+        method: i.method,
+        step_ns: c.duration_ns("integrator", "step_s", i.step_s),
+        tolerance: Tolerance {
+            rtol: c.within(
+                "integrator",
+                "rtol",
+                i.rtol,
+                (MIN_RTOL, 1.0),
+                "a tighter tolerance is below what f64 arithmetic can meet",
+            ),
+            atol: c.positive("integrator", "atol", i.atol),
+        },
+        min_step_ns: c.duration_ns("integrator", "min_step_s", i.min_step_s),
+        max_step_ns: c.duration_ns("integrator", "max_step_s", i.max_step_s),
+    };
+    if i.min_step_s > i.max_step_s {
+        c.problem(
+            &key("integrator.min_step_s"),
+            format!("{}: must not exceed integrator.max_step_s = {}", i.min_step_s, i.max_step_s),
+        );
+    }
+    if i.method == Method::Variable && !(i.min_step_s..=i.max_step_s).contains(&i.step_s) {
+        c.problem(
+            &key("integrator.step_s"),
+            format!(
+                "{}: the variable step starts within [min_step_s, max_step_s] = [{}, {}]",
+                i.step_s, i.min_step_s, i.max_step_s
+            ),
+        );
+    }
+    config
+}
+
+fn check_events(raw: &RawScenario, max_time_ns: i64, c: &mut Checker) -> Vec<Event> {
+    let mut events = Vec::new();
+    for (index, event) in raw.events.iter().enumerate() {
+        let field = |name: &str| key(&format!("events[{index}].{name}"));
+        let time_ok = event.time_s.is_finite() && event.time_s >= 0.0 && ticks(event.time_s) <= max_time_ns;
+        if !time_ok {
+            c.problem(&field("time_s"), format!("{}: must be within [0, end.max_time_s]", event.time_s));
+            continue;
+        }
+        let jet = || -> Result<JetId, NotAllowed> {
+            let name = event.jet.as_deref().ok_or_else(|| NotAllowed("this action needs `jet`".into()))?;
+            JetId::from_name(name).ok_or_else(|| {
+                let names: Vec<&str> = JetId::ALL.iter().map(|j| j.name()).collect();
+                NotAllowed(format!("unknown jet `{name}` (jets: {})", names.join(", ")))
+            })
+        };
+        let needs_jet = matches!(event.action, EventKind::FailOff | EventKind::StuckOn | EventKind::Restore);
+        if !needs_jet && event.jet.is_some() {
+            c.problem(&field("jet"), "is only used by fail_off, stuck_on and restore");
+        }
+        if event.action != EventKind::Set && (event.key.is_some() || event.value.is_some()) {
+            c.problem(&field("key"), "`key` and `value` are only used by the `set` action");
+        }
+        let action = match event.action {
+            EventKind::FailOff | EventKind::StuckOn | EventKind::Restore => match jet() {
+                Ok(jet) => match event.action {
+                    EventKind::FailOff => EventAction::FailOff(jet),
+                    EventKind::StuckOn => EventAction::StuckOn(jet),
+                    _ => EventAction::Restore(jet),
+                },
+                Err(message) => {
+                    c.problem(&field("jet"), message.0);
+                    continue;
+                }
+            },
+            EventKind::ControlOff => EventAction::ControlOff,
+            EventKind::ControlOn => EventAction::ControlOn,
+            EventKind::Set => {
+                let (Some(key_text), Some(value)) = (&event.key, &event.value) else {
+                    c.problem(&field("key"), "the `set` action needs `key` and `value`");
+                    continue;
+                };
+                match KeyPath::parse(key_text) {
+                    Ok(path) => EventAction::Set { key: path, value: super::set_value(value) },
+                    Err(message) => {
+                        c.problem(&field("key"), message.to_string());
+                        continue;
+                    }
+                }
+            }
+        };
+        events.push(Event { at_ns: ticks(event.time_s), action, file_index: index });
+    }
+    // Same-time events keep their file order.
+    events.sort_by_key(|e| e.at_ns);
+    events
+}
+
+/// A `set` event must name a key that may change during a run and give it a valid value:
+/// applied in time order, each must leave a valid scenario.
+fn check_set_events(scenario: &Scenario, c: &mut Checker) {
+    let mut current = scenario.clone();
+    for event in scenario.config.events.iter() {
+        let EventAction::Set { key: path, value } = &event.action else { continue };
+        let index = event.file_index;
+        match current.with_value(path, doc::parse_value(value.as_str())) {
+            Ok(next) => current = next,
+            Err(e) => {
+                let what =
+                    e.problems().iter().map(|p| format!("{}: {}", p.key, p.message)).collect::<Vec<_>>();
+                c.problem(
+                    &key(&format!("events[{index}].value")),
+                    format!("setting `{path}` fails: {}", what.join("; ")),
+                );
+            }
+        }
+    }
+}
