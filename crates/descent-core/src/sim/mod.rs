@@ -885,8 +885,8 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
     }
 }
 
-// TEMP #[cfg(test)]
-// TEMP mod rigid_tests;
+#[cfg(test)]
+mod rigid_tests;
 /// A step's end: how long it was, where it ended, and whether it was cut back onto the end
 /// altitude.
 struct StepEnd<S> {
@@ -944,7 +944,5 @@ fn step_to_end<S: OdeState, D: Dynamics<S>>(
     Ok(end)
 }
 
-// TEMP #[cfg(test)]
-// TEMP mod boundary_tests;
-// TEMP #[cfg(test)]
-// TEMP mod tests;
+#[cfg(test)]
+mod tests;

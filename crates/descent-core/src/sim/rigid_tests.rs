@@ -3,33 +3,39 @@
 //! law's effect through the phase-gated jets.
 
 use super::*;
-use crate::record::MemoryRecorder;
-use crate::scenario::{KeyPath, Override, load};
+use crate::config::Config;
+use crate::motion::{AttitudeModelKind, Paper, RigidBody};
+use crate::reference;
 
-fn scenario(name: &str, sets: &[&str]) -> Scenario {
-    let overrides: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
-    load(name, &overrides).unwrap()
+/// The shipped scenario `name` on `model`, with `edit` applied.
+fn scenario(name: &str, model: AttitudeModelKind, edit: impl FnOnce(&mut Config)) -> Config {
+    let mut config = reference::named(name).unwrap();
+    config.attitude.model = model;
+    edit(&mut config);
+    config
 }
 
-fn fly(name: &str, sets: &[&str]) -> (Sim, MemoryRecorder) {
-    let mut sim = Sim::new(scenario(name, sets));
+fn rigid(name: &str, edit: impl FnOnce(&mut Config)) -> Config {
+    scenario(name, AttitudeModelKind::RigidBody, edit)
+}
+
+fn fly<M: AttitudeModel>(config: Config) -> (Sim<M, Config>, MemoryRecorder) {
+    let mut sim = Sim::<M, Config>::new(config);
     let mut memory = MemoryRecorder::default();
     sim.run(&mut memory);
     (sim, memory)
 }
 
-const RIGID: &str = "attitude.model=rigid_body";
-
 #[test]
 fn rigid_body_runs_are_bit_identical() {
-    let (a, ma) = fly("bakry2022", &[RIGID]);
-    let (b, mb) = fly("bakry2022", &[RIGID]);
+    let (a, ma) = fly::<RigidBody>(rigid("bakry2022", |_| {}));
+    let (b, mb) = fly::<RigidBody>(rigid("bakry2022", |_| {}));
     assert_eq!(ma.samples, mb.samples);
     assert_eq!(ma.firings, mb.firings);
     assert_eq!(a.summary().propellant_kg, b.summary().propellant_kg);
     assert!(ma.samples.iter().all(|s| s.body.is_some()), "every sample carries the body rates");
     // Advancing in uneven chunks gives the same samples as one run.
-    let mut sim = Sim::new(scenario("bakry2022", &[RIGID]));
+    let mut sim = Sim::<RigidBody, Config>::new(rigid("bakry2022", |_| {}));
     let mut chunked = MemoryRecorder::default();
     let mut target_ns = 0;
     while sim.is_running() {
@@ -43,8 +49,8 @@ fn rigid_body_runs_are_bit_identical() {
 /// different jet edges split a step differently (Euler's rounding of two sub-steps).
 #[test]
 fn both_models_fly_the_same_trajectory() {
-    let (paper, mp) = fly("bakry2022", &[]);
-    let (rigid, mr) = fly("bakry2022", &[RIGID]);
+    let (paper, mp) = fly::<Paper>(scenario("bakry2022", AttitudeModelKind::Paper, |_| {}));
+    let (rigid, mr) = fly::<RigidBody>(rigid("bakry2022", |_| {}));
     assert!((paper.t_ns() - rigid.t_ns()).abs() < 1_000, "{} vs {} ns", paper.t_ns(), rigid.t_ns());
     assert_eq!(mp.samples.len(), mr.samples.len());
     let mut worst = [0.0_f64; 3];
@@ -59,8 +65,8 @@ fn both_models_fly_the_same_trajectory() {
 
 #[test]
 fn the_law_sees_the_entry_state_at_entry() {
-    let sim = Sim::new(scenario("bakry2022", &[RIGID]));
-    let entry = sim.scenario().entry;
+    let sim = Sim::<RigidBody, Config>::new(rigid("bakry2022", |_| {}));
+    let entry = sim.config().entry;
     let seen = sim.state();
     assert!((seen.alpha_rad - entry.alpha_rad).abs() < 1e-12, "{seen:?}");
     assert!((seen.phase_rad - entry.phase_rad).abs() < 1e-12, "{seen:?}");
@@ -68,26 +74,17 @@ fn the_law_sees_the_entry_state_at_entry() {
 }
 
 #[test]
-fn attitude_keys_cannot_be_set_during_a_run_and_the_gate_is_checked() {
-    let s = scenario("bakry2022", &[]);
-    for key in ["attitude.model", "attitude.transverse_gate_rad"] {
-        let value =
-            if key == "attitude.model" { toml::Value::from("rigid_body") } else { toml::Value::from(0.3) };
-        assert!(s.with_set(&KeyPath::parse(key).unwrap(), value).is_err(), "{key}");
-    }
-    let overrides = [Override::parse("attitude.transverse_gate_rad=0").unwrap()];
-    assert!(load("bakry2022", &overrides).is_err());
-}
-
-#[test]
 fn the_law_through_gated_jets_lowers_alpha_on_the_rigid_body() {
     for (name, jets) in [
-        ("bakry2022", "thrusters.mode=pulse"),
-        ("bakry2022-blunt", "thrusters.mode=pulse"),
-        ("bakry2022", "thrusters.mode=ideal"),
+        ("bakry2022", ThrusterMode::Pulse),
+        ("bakry2022-blunt", ThrusterMode::Pulse),
+        ("bakry2022", ThrusterMode::Ideal),
     ] {
-        let (with_law, _) = fly(name, &[RIGID, jets]);
-        let (without, _) = fly(name, &[RIGID, jets, "control.law=off"]);
+        let (with_law, _) = fly::<RigidBody>(rigid(name, |c| c.thrusters.mode = jets));
+        let (without, _) = fly::<RigidBody>(rigid(name, |c| {
+            c.thrusters.mode = jets;
+            c.control.mode = ControlMode::Off;
+        }));
         let (a, b) = (with_law.summary().alpha_end_rad, without.summary().alpha_end_rad);
         assert!(a < 0.5 * b, "{name}, {jets}: alpha at deploy {a} with the law, {b} without");
         assert_eq!(without.summary().propellant_kg, 0.0);
@@ -99,21 +96,20 @@ fn the_law_through_gated_jets_lowers_alpha_on_the_rigid_body() {
 /// the same samples bit for bit (what `descent replay` relies on).
 #[test]
 fn a_rigid_body_journal_replays_bit_identically() {
-    let sets = [RIGID, "end.max_time_s=60"];
-    let mut sim = Sim::new(scenario("bakry2022", &sets));
+    let config = rigid("bakry2022", |c| c.end.max_time_ns = crate::integrate::ticks(60.0));
+    let mut sim = Sim::<RigidBody, Config>::new(config.clone());
     let mut original = MemoryRecorder::default();
     sim.advance_to(crate::integrate::ticks(10.0), &mut original);
     sim.apply(Command::SetControl(crate::control::ControlMode::Off), &mut original).unwrap();
     sim.advance_to(crate::integrate::ticks(20.0), &mut original);
-    let set =
-        Command::Set { key: KeyPath::parse("control.a_alpha").unwrap(), value: toml::Value::Float(8.0) };
-    sim.apply(set, &mut original).unwrap();
+    let stuck = Command::SetJetFault { jet: JetId::TransverseMinus, fault: JetFault::StuckOn };
+    sim.apply(stuck, &mut original).unwrap();
     sim.apply(Command::SetControl(crate::control::ControlMode::BELLMAN), &mut original).unwrap();
     sim.run(&mut original);
     let journal = sim.journal().to_vec();
     assert_eq!(journal.len(), 3);
 
-    let mut replay = Sim::new(scenario("bakry2022", &sets));
+    let mut replay = Sim::<RigidBody, Config>::new(config);
     let mut replayed = MemoryRecorder::default();
     for entry in &journal {
         replay.advance_to(entry.t_ns, &mut replayed);

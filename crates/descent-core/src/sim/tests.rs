@@ -1,19 +1,38 @@
-use super::*;
-use crate::control::Channel;
-use crate::integrate::ticks;
-use crate::record::MemoryRecorder;
-use crate::scenario::{Override, load};
+//! The paper model flown by the simulation on the paper's case (`reference::bakry2022`):
+//! the paper's claims, the jets' ledger, steps that land on every edge, the crossing, jet
+//! faults, determinism, commands and the end of a run.
 
-fn scenario(sets: &[&str]) -> Scenario {
-    let overrides: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
-    load("bakry2022", &overrides).unwrap()
+use super::*;
+use crate::config::{Config, Event};
+use crate::control::{Channel, LawKind};
+use crate::integrate::{Method, ticks};
+use crate::model::Model;
+use crate::motion::Paper;
+use crate::reference;
+
+type PaperSim = Sim<Paper, Config>;
+
+/// The paper's case with `edit` applied.
+fn scenario(edit: impl FnOnce(&mut Config)) -> Config {
+    let mut config = reference::bakry2022();
+    edit(&mut config);
+    config
 }
 
-fn fly(sets: &[&str]) -> (Sim, MemoryRecorder) {
-    let mut sim = Sim::new(scenario(sets));
+fn fly(config: Config) -> (PaperSim, MemoryRecorder) {
+    let mut sim = PaperSim::new(config);
     let mut memory = MemoryRecorder::default();
     sim.run(&mut memory);
     (sim, memory)
+}
+
+fn ideal(c: &mut Config) {
+    c.thrusters.mode = ThrusterMode::Ideal;
+}
+
+fn with_epsilon(c: &mut Config, epsilon: f64) {
+    let m = &c.model;
+    c.model = Model::new(m.planet, m.vehicle, m.aero, m.atmosphere.clone(), epsilon);
 }
 
 /// The first sample time at which `value` is below `threshold` in magnitude.
@@ -23,7 +42,7 @@ fn first_below(memory: &MemoryRecorder, threshold: f64, value: impl Fn(&Sample) 
 
 #[test]
 fn paper_claim_ideal_law_brings_alpha_and_omega_below_001_within_80_s() {
-    let (sim, _) = fly(&["thrusters.mode=ideal"]);
+    let (sim, _) = fly(scenario(ideal));
     let summary = sim.summary();
     assert_eq!(summary.end_reason, crate::sim::RunEnd::Parachute);
     let alpha = summary.alpha_first_below_s.expect("alpha converges");
@@ -34,7 +53,10 @@ fn paper_claim_ideal_law_brings_alpha_and_omega_below_001_within_80_s() {
 
 #[test]
 fn paper_claim_averaged_prediction_converges_sooner_than_the_simulated_motion() {
-    let (sim, memory) = fly(&["thrusters.mode=ideal", "output.sample_every_s=0"]);
+    let (sim, memory) = fly(scenario(|c| {
+        ideal(c);
+        c.sample_every_ns = 0;
+    }));
     let simulated = sim.summary().alpha_first_below_s.unwrap();
     let averaged = first_below(&memory, 0.01, |s| s.alpha_avg_rad.unwrap()).unwrap();
     assert!(averaged < simulated, "averaged {averaged} s vs simulated {simulated} s");
@@ -49,7 +71,10 @@ fn paper_claim_averaged_prediction_converges_sooner_than_the_simulated_motion() 
 
 #[test]
 fn paper_claim_without_the_law_alpha_is_not_reduced() {
-    let (sim, memory) = fly(&["thrusters.mode=ideal", "control.law=off"]);
+    let (sim, memory) = fly(scenario(|c| {
+        ideal(c);
+        c.control.mode = ControlMode::Off;
+    }));
     let summary = sim.summary();
     assert_eq!(summary.alpha_first_below_s, None);
     let over_first_80_s = memory.samples.iter().filter(|s| s.time_s() <= 80.0);
@@ -61,11 +86,11 @@ fn paper_claim_without_the_law_alpha_is_not_reduced() {
 
 #[test]
 fn pulsed_law_also_converges_and_the_ledger_balances() {
-    let (sim, _) = fly(&[]);
+    let (sim, _) = fly(scenario(|_| {}));
     let summary = sim.summary();
     assert!(summary.alpha_first_below_s.unwrap() < 80.0);
     assert!(summary.omega_x_first_below_s.unwrap() < 80.0);
-    let thrusters = sim.scenario().thrusters;
+    let thrusters = sim.config().thrusters;
     for channel in Channel::ALL {
         let ledger = &sim.pulse_channels()[channel.index()];
         let balance = ledger.fired_n_m_s + ledger.dropped_n_m_s + ledger.remainder_n_m_s;
@@ -84,22 +109,25 @@ fn pulsed_law_also_converges_and_the_ledger_balances() {
 
 #[test]
 fn steps_land_exactly_on_jet_edges_and_control_boundaries() {
-    for method in ["fixed", "variable"] {
-        let method_set = format!("integrator.method={method}");
-        let (sim, memory) = fly(&[&method_set, "output.sample_every_s=0", "end.max_time_s=30"]);
+    for method in [Method::Fixed, Method::Variable] {
+        let (sim, memory) = fly(scenario(|c| {
+            c.integrator.method = method;
+            c.sample_every_ns = 0;
+            c.end.max_time_ns = ticks(30.0);
+        }));
         let step_ends: std::collections::HashSet<i64> = memory.samples.iter().map(|s| s.t_ns).collect();
         assert!(!memory.edges.is_empty());
         for edge in &memory.edges {
-            assert!(step_ends.contains(&edge.t_ns), "{method}: edge at {} is not a step end", edge.t_ns);
+            assert!(step_ends.contains(&edge.t_ns), "{method:?}: edge at {} is not a step end", edge.t_ns);
         }
-        let period = sim.scenario().control.period_ns;
+        let period = sim.config().control.period_ns;
         for k in 0..(sim.t_ns() / period) {
-            assert!(step_ends.contains(&(k * period)), "{method}: period boundary {k} is not a step end");
+            assert!(step_ends.contains(&(k * period)), "{method:?}: period boundary {k} is not a step end");
         }
         for firing in &memory.firings {
             assert!(
                 step_ends.contains(&(firing.t_ns + firing.duration_ns.unwrap())),
-                "{method}: pulse end not landed"
+                "{method:?}: pulse end not landed"
             );
         }
     }
@@ -107,35 +135,37 @@ fn steps_land_exactly_on_jet_edges_and_control_boundaries() {
 
 #[test]
 fn the_parachute_crossing_is_located_within_a_millimetre() {
-    for sets in [vec![], vec!["integrator.method=variable"], vec!["integrator.step_s=0.01"]] {
-        let (sim, _) = fly(&sets);
+    let variable = |c: &mut Config| c.integrator.method = Method::Variable;
+    let coarse = |c: &mut Config| c.integrator.step_ns = ticks(0.01);
+    for (name, config) in [("fixed 1 ms", scenario(|_| {})), ("variable", scenario(variable)), ("fixed 10 ms", scenario(coarse))] {
+        let (sim, _) = fly(config);
         let summary = sim.summary();
-        assert_eq!(summary.end_reason, crate::sim::RunEnd::Parachute, "{sets:?}");
-        assert!((summary.end_altitude_m - 10_000.0).abs() <= 1e-3, "{sets:?}: {}", summary.end_altitude_m);
+        assert_eq!(summary.end_reason, crate::sim::RunEnd::Parachute, "{name}");
+        assert!((summary.end_altitude_m - 10_000.0).abs() <= 1e-3, "{name}: {}", summary.end_altitude_m);
     }
 }
 
 #[test]
 fn a_failed_jet_never_fires_and_a_stuck_jet_fires_until_restored() {
-    let mut s = scenario(&[]);
+    let mut s = scenario(|_| {});
     s.events = std::sync::Arc::new(vec![
-        crate::scenario::Event {
+        Event {
             at_ns: ticks(20.0),
             action: EventAction::FailOff(JetId::RollMinus),
             file_index: 0,
         },
-        crate::scenario::Event {
+        Event {
             at_ns: ticks(30.0),
             action: EventAction::StuckOn(JetId::TransversePlus),
             file_index: 1,
         },
-        crate::scenario::Event {
+        Event {
             at_ns: ticks(32.5),
             action: EventAction::Restore(JetId::TransversePlus),
             file_index: 2,
         },
     ]);
-    let mut sim = Sim::new(s);
+    let mut sim = PaperSim::new(s);
     let mut memory = MemoryRecorder::default();
     sim.advance_to(ticks(20.0), &mut memory);
     let roll_minus_at_failure = *sim.jets().get(JetId::RollMinus);
@@ -155,8 +185,9 @@ fn a_failed_jet_never_fires_and_a_stuck_jet_fires_until_restored() {
 
 #[test]
 fn the_same_scenario_gives_bit_identical_results() {
-    let (a, ma) = fly(&["end.max_time_s=60"]);
-    let (b, mb) = fly(&["end.max_time_s=60"]);
+    let short = |c: &mut Config| c.end.max_time_ns = ticks(60.0);
+    let (a, ma) = fly(scenario(short));
+    let (b, mb) = fly(scenario(short));
     assert_eq!(serde_json::to_string(&a.summary()).unwrap(), serde_json::to_string(&b.summary()).unwrap());
     assert_eq!(ma.samples, mb.samples);
     assert_eq!(ma.edges, mb.edges);
@@ -164,11 +195,13 @@ fn the_same_scenario_gives_bit_identical_results() {
 
 #[test]
 fn advancing_in_uneven_chunks_gives_the_same_samples_as_one_run() {
-    for method in ["fixed", "variable"] {
-        let sets = [format!("integrator.method={method}"), "end.max_time_s=20".to_string()];
-        let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
-        let (whole, whole_memory) = fly(&sets);
-        let mut sim = Sim::new(scenario(&sets));
+    for method in [Method::Fixed, Method::Variable] {
+        let config = scenario(|c| {
+            c.integrator.method = method;
+            c.end.max_time_ns = ticks(20.0);
+        });
+        let (whole, whole_memory) = fly(config.clone());
+        let mut sim = PaperSim::new(config);
         let mut memory = MemoryRecorder::default();
         let mut target = 0;
         let mut k = 0_i64;
@@ -178,14 +211,14 @@ fn advancing_in_uneven_chunks_gives_the_same_samples_as_one_run() {
             k += 1;
             sim.advance_to(target, &mut memory);
         }
-        assert_eq!(memory.samples, whole_memory.samples, "{method}");
-        assert_eq!(sim.summary(), whole.summary(), "{method}");
+        assert_eq!(memory.samples, whole_memory.samples, "{method:?}");
+        assert_eq!(sim.summary(), whole.summary(), "{method:?}");
     }
 }
 
 #[test]
 fn commands_take_effect_at_the_boundary_and_are_journaled() {
-    let mut sim = Sim::new(scenario(&["end.max_time_s=40"]));
+    let mut sim = PaperSim::new(scenario(|c| c.end.max_time_ns = ticks(40.0)));
     let mut memory = MemoryRecorder::default();
     sim.advance_to(ticks(10.0) + 123, &mut memory);
     let t = sim.t_ns();
@@ -193,17 +226,13 @@ fn commands_take_effect_at_the_boundary_and_are_journaled() {
     sim.apply(Command::SetControl(ControlMode::Manual), &mut memory).unwrap();
     sim.apply(Command::Fire { jet: JetId::RollPlus, duration_ns: ticks(0.05) }, &mut memory).unwrap();
     assert!(sim.jets().get(JetId::RollPlus).is_on());
+    sim.apply(Command::Mark { note: "here".into() }, &mut memory).unwrap();
+    // Bare checked values have no document for a `set` to change: refused, nothing journaled.
     let set = Command::Set {
-        key: crate::scenario::KeyPath::parse("control.a_alpha").unwrap(),
-        value: toml::Value::Float(8.0),
+        key: crate::config::KeyPath::parse("control.a_alpha").unwrap(),
+        value: crate::config::SetValue::new("8.0"),
     };
-    sim.apply(set, &mut memory).unwrap();
-    assert_eq!(sim.scenario().control.law_values.get("control.a_alpha"), 8.0);
-    let frozen = Command::Set {
-        key: crate::scenario::KeyPath::parse("entry.alpha_rad").unwrap(),
-        value: toml::Value::Float(0.1),
-    };
-    assert!(sim.apply(frozen, &mut memory).is_err());
+    assert!(matches!(sim.apply(set, &mut memory), Err(CommandError::Invalid(_))));
     assert_eq!(sim.journal().len(), 3);
     assert!(sim.journal().iter().all(|entry| entry.t_ns == t));
     sim.run(&mut memory);
@@ -212,14 +241,14 @@ fn commands_take_effect_at_the_boundary_and_are_journaled() {
 
 #[test]
 fn manual_pulses_are_refused_outside_manual_mode() {
-    let mut sim = Sim::new(scenario(&[]));
+    let mut sim = PaperSim::new(scenario(|_| {}));
     let err = sim.apply(Command::Fire { jet: JetId::RollPlus, duration_ns: 1000 }, &mut ()).unwrap_err();
     assert!(matches!(err, CommandError::NotManual));
 }
 
 #[test]
 fn interrupting_ends_the_run_with_a_final_sample() {
-    let mut sim = Sim::new(scenario(&[]));
+    let mut sim = PaperSim::new(scenario(|_| {}));
     let mut memory = MemoryRecorder::default();
     sim.advance_to(ticks(5.0), &mut memory);
     sim.interrupt(&mut memory);
@@ -231,7 +260,10 @@ fn interrupting_ends_the_run_with_a_final_sample() {
 #[test]
 fn a_diverging_run_fails_with_a_clear_error() {
     // ε so large that h = 1 ms is far beyond the Euler stability limit 2/(εK).
-    let (sim, _) = fly(&["thrusters.mode=ideal", "asymmetry.epsilon=1000"]);
+    let (sim, _) = fly(scenario(|c| {
+        ideal(c);
+        with_epsilon(c, 1000.0);
+    }));
     match sim.status() {
         Status::Failed(e) => assert!(!e.to_string().is_empty()),
         other => panic!("expected a failure, got {other:?}"),
@@ -240,7 +272,7 @@ fn a_diverging_run_fails_with_a_clear_error() {
 
 #[test]
 fn the_deadband_law_flies_the_paper_case_with_nothing_else_set() {
-    let (sim, memory) = fly(&["control.law=deadband"]);
+    let (sim, memory) = fly(scenario(|c| c.control.mode = ControlMode::Law(LawKind::Deadband)));
     let summary = sim.summary();
     assert_eq!(summary.end_reason, crate::sim::RunEnd::Parachute);
     assert_eq!(summary.control, ControlMode::Law(crate::control::LawKind::Deadband));
@@ -255,8 +287,11 @@ fn the_deadband_law_flies_the_paper_case_with_nothing_else_set() {
 
 #[test]
 fn a_law_with_memory_fires_only_at_control_period_starts() {
-    let (sim, memory) = fly(&["control.law=deadband", "end.max_time_s=60"]);
-    let period_ns = sim.scenario().control.period_ns;
+    let (sim, memory) = fly(scenario(|c| {
+        c.control.mode = ControlMode::Law(LawKind::Deadband);
+        c.end.max_time_ns = ticks(60.0);
+    }));
+    let period_ns = sim.config().control.period_ns;
     assert!(!memory.firings.is_empty());
     for firing in &memory.firings {
         assert_eq!(firing.t_ns % period_ns, 0, "a firing at {} ns", firing.t_ns);
@@ -267,9 +302,14 @@ fn a_law_with_memory_fires_only_at_control_period_starts() {
 
 #[test]
 fn control_on_restores_the_scenarios_own_law() {
-    let events =
-        "events=[{time_s = 5.0, action = \"control_off\"}, {time_s = 10.0, action = \"control_on\"}]";
-    let (sim, memory) = fly(&["control.law=deadband", "end.max_time_s=30", events]);
+    let (sim, memory) = fly(scenario(|c| {
+        c.control.mode = ControlMode::Law(LawKind::Deadband);
+        c.end.max_time_ns = ticks(30.0);
+        c.events = std::sync::Arc::new(vec![
+            Event { at_ns: ticks(5.0), action: EventAction::ControlOff, file_index: 0 },
+            Event { at_ns: ticks(10.0), action: EventAction::ControlOn, file_index: 1 },
+        ]);
+    }));
     assert_eq!(sim.control_mode(), ControlMode::Law(crate::control::LawKind::Deadband));
     let between = memory.firings.iter().filter(|f| f.t_ns > ticks(5.0) && f.t_ns < ticks(10.0)).count();
     assert_eq!(between, 0, "no firing while control is off");
@@ -277,17 +317,11 @@ fn control_on_restores_the_scenarios_own_law() {
 }
 
 #[test]
-fn a_set_of_control_law_takes_command_at_its_instant() {
-    let off = "events=[{time_s = 20.0, action = \"set\", key = \"control.law\", value = \"off\"}]";
-    let (sim, memory) = fly(&["end.max_time_s=40", off]);
-    assert_eq!(sim.control_mode(), ControlMode::Off);
-    assert!(memory.firings.iter().any(|f| f.t_ns < ticks(20.0)));
-    assert!(memory.firings.iter().all(|f| f.t_ns < ticks(20.0)), "the Bellman law kept firing after the set");
-}
-
-#[test]
 fn criteria_report_magnitudes_under_their_absolute_value_names() {
-    let (sim, _) = fly(&["entry.roll_rate_rad_s=-0.2", "end.max_time_s=1"]);
+    let (sim, _) = fly(scenario(|c| {
+        c.entry.roll_rate_rad_s = -0.2;
+        c.end.max_time_ns = ticks(1.0);
+    }));
     let summary = sim.summary();
     assert!(summary.omega_x_end_rad_s < 0.0);
     let omega = summary.criteria.iter().find(|c| c.name == "|omega_x| rad/s").unwrap();

@@ -1,11 +1,15 @@
-//! A `set` that takes effect exactly on a control-period start (docs/model.md section 7,
+//! A `set` during a flight, by a scenario event or the operator, checked by the scenario's
+//! rules. One that takes effect exactly on a control-period start (docs/model.md section 7,
 //! "Order of things at one instant"): the sample due at that instant is taken, with the
 //! environment refreshed after the set, and a new period starts the grid from there.
 
-use super::*;
-use crate::integrate::ticks;
-use crate::record::MemoryRecorder;
-use crate::scenario::{KeyPath, Override, load};
+use descent_core::config::SetValue;
+use descent_core::control::{Channel, ControlMode, Polarity};
+use descent_core::integrate::{seconds, ticks};
+use descent_core::sim::{AnySim, Command, Firing, MemoryRecorder};
+use descent_scenario::{KeyPath, Override, Scenario, load};
+
+type Sim = AnySim<Scenario>;
 
 fn scenario(sets: &[&str]) -> Scenario {
     let overrides: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
@@ -31,7 +35,7 @@ fn roll_firings(memory: &MemoryRecorder) -> Vec<&Firing> {
 /// What the jets delivered on each channel equals what the modulator booked as fired: no
 /// pulse was cut short or stretched by the next period's plan.
 fn assert_ledger_balances(sim: &Sim) {
-    let thrusters = sim.scenario().thrusters;
+    let thrusters = sim.config().thrusters;
     for channel in Channel::ALL {
         let ledger = &sim.pulse_channels()[channel.index()];
         let on = |polarity| seconds(sim.jets().get(channel.jet(polarity)).on_ns);
@@ -97,7 +101,7 @@ fn the_law_sampled_on_a_period_start_sees_the_environment_after_a_set() {
         sim.advance_to(ticks(2.0), &mut ());
         assert_eq!(sim.t_ns(), ticks(2.0));
         let after = *sim.environment();
-        let before = scenario(&[]).model.environment(sim.state());
+        let before = scenario(&[]).config.model.environment(sim.state());
         assert_ne!(before.precession_rad_s, after.precession_rad_s, "{key}: the set changes omega");
         assert_eq!(after, sim.physics().model.environment(sim.state()));
         let commanded = sim.sample_now().commanded;
@@ -124,11 +128,47 @@ fn an_operator_set_on_a_period_start_follows_that_instants_sample() {
     let mut memory = MemoryRecorder::default();
     sim.advance_to(ticks(2.0), &mut memory);
     assert_eq!(sim.t_ns(), ticks(2.0));
-    let set = Command::Set { key: KeyPath::parse("control.period_s").unwrap(), value: 0.125.into() };
+    let set = Command::Set { key: KeyPath::parse("control.period_s").unwrap(), value: SetValue::new("0.125") };
     sim.apply(set, &mut memory).unwrap();
     sim.run(&mut memory);
     let starts: Vec<i64> =
         roll_firings(&memory).iter().map(|f| f.t_ns).filter(|&t| t >= ticks(2.0)).collect();
     assert_eq!(starts[..3], [ticks(2.0), ticks(2.125), ticks(2.25)]);
     assert_ledger_balances(&sim);
+}
+
+#[test]
+fn a_set_of_control_law_takes_command_at_its_instant() {
+    let off = "events=[{time_s = 20.0, action = \"set\", key = \"control.law\", value = \"off\"}]";
+    let (sim, memory) = fly(&["end.max_time_s=40", off]);
+    assert_eq!(sim.control_mode(), ControlMode::Off);
+    assert!(memory.firings.iter().any(|f| f.t_ns < ticks(20.0)));
+    assert!(memory.firings.iter().all(|f| f.t_ns < ticks(20.0)), "the Bellman law kept firing after the set");
+}
+
+
+#[test]
+fn an_operator_set_takes_effect_at_the_boundary_and_a_frozen_key_is_refused() {
+    let mut sim = Sim::new(scenario(&["end.max_time_s=40"]));
+    let mut memory = MemoryRecorder::default();
+    sim.advance_to(ticks(10.0) + 123, &mut memory);
+    let t = sim.t_ns();
+    let set = Command::Set { key: KeyPath::parse("control.a_alpha").unwrap(), value: SetValue::new("8.0") };
+    sim.apply(set, &mut memory).unwrap();
+    assert_eq!(sim.config().control.law_values.get("control.a_alpha"), 8.0);
+    let frozen = Command::Set { key: KeyPath::parse("entry.alpha_rad").unwrap(), value: SetValue::new("0.1") };
+    assert!(sim.apply(frozen, &mut memory).is_err());
+    assert_eq!(sim.journal().len(), 1);
+    assert_eq!(sim.journal()[0].t_ns, t);
+}
+
+#[test]
+fn attitude_keys_cannot_be_set_during_a_run_and_the_gate_is_checked() {
+    let s = scenario(&[]);
+    for (key, value) in [("attitude.model", "\"rigid_body\""), ("attitude.transverse_gate_rad", "0.3")] {
+        let set = descent_core::config::Reconfigurable::with_set(&s, &KeyPath::parse(key).unwrap(), &SetValue::new(value));
+        assert!(set.is_err(), "{key}");
+    }
+    let overrides = [Override::parse("attitude.transverse_gate_rad=0").unwrap()];
+    assert!(load("bakry2022", &overrides).is_err());
 }
