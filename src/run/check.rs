@@ -5,7 +5,7 @@ use std::fmt::Write;
 
 use descent_core::analysis;
 use descent_core::control::{ControlMode, LawKind};
-use descent_core::integrate::{Method, seconds};
+use descent_core::integrate::{StepControl, seconds};
 use descent_scenario::{Faults, Scenario};
 use descent_core::sim::NO_GAINS;
 
@@ -62,16 +62,16 @@ pub fn describe(s: &Scenario) -> String {
         t.transverse.authority_n_m()
     );
     let i = &s.config.integrator;
-    let method = match i.method {
-        Method::Variable => format!(
-            "variable Euler, first h {h} s, rtol {:e}, atol {:e}, h in [{}, {}] s",
+    let label = i.method.label();
+    let method = match i.method.step_control() {
+        StepControl::ErrorEstimate => format!(
+            "{label}, first h {h} s, rtol {:e}, atol {:e}, h in [{}, {}] s",
             i.tolerance.rtol,
             i.tolerance.atol,
             seconds(i.min_step_ns),
             seconds(i.max_step_ns)
         ),
-        Method::Fixed => format!("fixed Euler, h = {h} s"),
-        Method::Rk4 => format!("RK4 (reference), h = {h} s"),
+        StepControl::Grid => format!("{label}, h = {h} s"),
     };
     let _ = writeln!(out, "\nintegrator: {method}");
     let _ = writeln!(

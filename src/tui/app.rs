@@ -4,7 +4,7 @@
 
 use super::prompt::{Edit, Prompt, PromptKind};
 use descent_core::control::{ControlMode, JetId, Parameter};
-use descent_core::integrate::{Method, ticks};
+use descent_core::integrate::{Method, StepControl, ticks};
 use descent_scenario::{KeyPath, Override, set_value};
 use descent_core::sim::{Command};
 use crate::session::Sim;
@@ -263,11 +263,13 @@ impl App {
             Action::Faster => Some(Effect::Faster),
             Action::Slower => Some(Effect::Slower),
             Action::ToggleMethod => {
+                // `f` flips between Euler on the grid and Euler with error control; any
+                // other method goes back to the grid.
                 let next = match scenario.config.integrator.method {
-                    Method::Fixed => "variable",
-                    Method::Variable | Method::Rk4 => "fixed",
+                    Method::Fixed => Method::Variable,
+                    _ => Method::Fixed,
                 };
-                set("integrator.method", next.into())
+                set("integrator.method", next.name().into())
             }
             Action::Finer | Action::Coarser => self.finer_or_coarser(action == Action::Finer, sim),
             Action::CycleControl => Some(Effect::Sim(Command::SetControl(sim.control_mode().next()))),
@@ -344,15 +346,15 @@ impl App {
 
     fn finer_or_coarser(&self, finer: bool, sim: &Sim) -> Option<Effect> {
         let integrator = &sim.config().integrator;
-        match integrator.method {
-            Method::Variable => {
+        match integrator.method.step_control() {
+            StepControl::ErrorEstimate => {
                 // On the decade grid (1e-5, 1e-6…), so repeated presses do not drift.
                 let decade = integrator.tolerance.rtol.log10().round() as i32;
                 let exponent = if finer { decade - 1 } else { decade + 1 };
                 let rtol = format!("1e{exponent}").parse::<f64>().unwrap_or(1e-6);
                 set("integrator.rtol", toml::Value::Float(rtol))
             }
-            Method::Fixed | Method::Rk4 => {
+            StepControl::Grid => {
                 let step = descent_core::integrate::seconds(integrator.step_ns) * if finer { 0.5 } else { 2.0 };
                 set("integrator.step_s", toml::Value::Float(step))
             }

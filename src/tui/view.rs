@@ -15,7 +15,7 @@ use super::input::KEYS;
 use super::pacer::PaceReading;
 use super::prompt::{Prompt, PromptKind};
 use descent_core::control::{JetFault, JetId, ThrusterMode};
-use descent_core::integrate::{Method, seconds};
+use descent_core::integrate::{StepControl, seconds};
 use descent_core::sim::{EndReason, Level, Status};
 use crate::session::Sim;
 
@@ -179,14 +179,10 @@ pub fn state_label(sim: &Sim, app: &App) -> &'static str {
 
 fn integrator_label(sim: &Sim) -> String {
     let i = &sim.config().integrator;
-    match i.method {
-        Method::Fixed => format!("fixed Euler h={}", format_step(seconds(i.step_ns))),
-        Method::Variable => format!(
-            "variable Euler rtol={:e} h={}",
-            i.tolerance.rtol,
-            format_step(sim.stepper().current_step_s())
-        ),
-        Method::Rk4 => format!("RK4 h={}", format_step(seconds(i.step_ns))),
+    let h = format_step(sim.stepper().current_step_s());
+    match i.method.step_control() {
+        StepControl::Grid => format!("{} h={h}", i.method.label()),
+        StepControl::ErrorEstimate => format!("{} rtol={:e} h={h}", i.method.label(), i.tolerance.rtol),
     }
 }
 

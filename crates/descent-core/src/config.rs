@@ -7,7 +7,7 @@ use std::fmt;
 use std::sync::Arc;
 
 use crate::control::{ControlConfig, JetId, Thrusters};
-use crate::integrate::{FixedEuler, Method, Rk4, Stepper, Tolerance, VariableEuler};
+use crate::integrate::IntegratorConfig;
 use crate::model::{Model, State};
 use crate::motion::AttitudeConfig;
 
@@ -108,31 +108,6 @@ impl SetValue {
 impl fmt::Display for SetValue {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(&self.0)
-    }
-}
-
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct IntegratorConfig {
-    pub method: Method,
-    pub step_ns: i64,
-    pub tolerance: Tolerance,
-    pub min_step_ns: i64,
-    pub max_step_ns: i64,
-}
-
-impl IntegratorConfig {
-    /// A fresh stepper; the variable step starts from `step_s`.
-    pub fn stepper(&self) -> Stepper {
-        match self.method {
-            Method::Fixed => Stepper::Fixed(FixedEuler::new(self.step_ns)),
-            Method::Variable => Stepper::Variable(VariableEuler {
-                proposed_ns: self.step_ns,
-                tolerance: self.tolerance,
-                min_step_ns: self.min_step_ns,
-                max_step_ns: self.max_step_ns,
-            }),
-            Method::Rk4 => Stepper::Rk4(Rk4::new(self.step_ns)),
-        }
     }
 }
 

@@ -5,10 +5,10 @@
 
 use std::sync::{Arc, OnceLock};
 
-use crate::config::{Config, Criteria, EndConfig, Event, EventAction, IntegratorConfig};
+use crate::config::{Config, Criteria, EndConfig, Event, EventAction};
 use crate::control::law::Fallback;
 use crate::control::{ControlConfig, ControlMode, JetId, JetPair, LawKind, LawValues, ThrusterMode, Thrusters};
-use crate::integrate::{Method, Tolerance, ticks};
+use crate::integrate::{IntegratorConfig, Method, Tolerance, ticks};
 use crate::model::atmosphere::{AtmosphereTable, TableRow};
 use crate::model::{Aero, Atmosphere, Model, Planet, State, Vehicle};
 use crate::motion::{AttitudeConfig, AttitudeModelKind};

@@ -163,7 +163,7 @@ pub struct RawIntegrator {
 }
 
 fn default_method() -> Method {
-    Method::Fixed
+    Method::default()
 }
 fn default_rtol() -> f64 {
     1e-6

@@ -9,11 +9,11 @@ use descent_core::config::{KeyPath, Segment};
 use super::error::{NotAllowed, TableReadError, cap_echo};
 use super::raw::{AtmosphereModel, EventKind, RawScenario};
 use super::{Location, Override, Problem, Scenario, ScenarioError, Source};
-use descent_core::config::{Config, Criteria, EndConfig, Event, EventAction, IntegratorConfig};
+use descent_core::config::{Config, Criteria, EndConfig, Event, EventAction};
 use descent_core::control::{ControlConfig, JetPair, Thrusters};
 use descent_core::motion::AttitudeConfig;
 use descent_core::control::{JetId, ThrusterMode};
-use descent_core::integrate::{Method, Tolerance, ticks};
+use descent_core::integrate::{IntegratorConfig, StepControl, Tolerance, ticks};
 use descent_core::model::atmosphere::GLENN_CEILING_M;
 use descent_core::model::{Aero, Atmosphere, AtmosphereTable, Model, Planet, State, Vehicle};
 
@@ -469,7 +469,7 @@ fn check_integrator(raw: &RawScenario, c: &mut Checker) -> IntegratorConfig {
             format!("{}: must not exceed integrator.max_step_s = {}", i.min_step_s, i.max_step_s),
         );
     }
-    if i.method == Method::Variable && !(i.min_step_s..=i.max_step_s).contains(&i.step_s) {
+    if i.method.step_control() == StepControl::ErrorEstimate && !(i.min_step_s..=i.max_step_s).contains(&i.step_s) {
         c.problem(
             &key("integrator.step_s"),
             format!(

@@ -1,7 +1,10 @@
 //! Explicit Euler: fixed step on the global grid t = n·h (the paper's eq. (21)), and the
 //! variable step with a step-doubling error estimate (docs/model.md section 8).
 
-use super::{Dynamics, OdeState, Step, StepError, Tolerance, next_grid_point, seconds};
+use super::{
+    Dynamics, Integrator, IntegratorConfig, OdeState, Step, StepControl, StepError, Tolerance, next_grid_point,
+    seconds,
+};
 
 /// x + h·f0 over `duration_ns`.
 #[inline]
@@ -77,19 +80,44 @@ impl FixedEuler {
     pub fn step_ns(&self) -> i64 {
         self.grid.step_ns()
     }
+}
+
+impl Integrator for FixedEuler {
+    const NAME: &'static str = "fixed";
+    const LABEL: &'static str = "fixed Euler";
+    const STEP_CONTROL: StepControl = StepControl::Grid;
+
+    fn new(config: &IntegratorConfig) -> Self {
+        FixedEuler::new(config.step_ns)
+    }
 
     #[inline(always)]
-    pub fn step<S: OdeState>(&mut self, t_ns: i64, x: &S, f0: &S, limit_ns: i64) -> Step<S> {
+    fn step<S: OdeState, D: Dynamics<S>>(
+        &mut self,
+        _dynamics: &D,
+        t_ns: i64,
+        x: &S,
+        f0: &S,
+        limit_ns: i64,
+    ) -> Result<Step<S>, StepError> {
         let duration_ns = (self.grid.next_after(t_ns) - t_ns).min(limit_ns);
         let duration_s = self.grid.seconds_of(duration_ns);
-        Step {
+        Ok(Step {
             state: x.add_scaled(f0, duration_s),
             duration_ns,
             duration_s,
             rhs_evaluations: 0,
             rejected: 0,
             error_ratio: None,
-        }
+        })
+    }
+
+    fn advance_exact<S: OdeState, D: Dynamics<S>>(&self, _dynamics: &D, x: &S, f0: &S, duration_ns: i64) -> (S, u64) {
+        (euler(x, f0, duration_ns), 0)
+    }
+
+    fn current_step_ns(&self) -> i64 {
+        self.grid.step_ns()
     }
 }
 
@@ -108,8 +136,34 @@ fn step_factor(error_ratio: f64) -> f64 {
     if error_ratio == 0.0 { 5.0 } else { (0.9 / error_ratio.sqrt()).clamp(0.2, 5.0) }
 }
 
-impl VariableEuler {
-    pub fn step<S: OdeState, D: Dynamics<S>>(
+impl Integrator for VariableEuler {
+    const NAME: &'static str = "variable";
+    const LABEL: &'static str = "variable Euler";
+    const STEP_CONTROL: StepControl = StepControl::ErrorEstimate;
+
+    fn new(config: &IntegratorConfig) -> Self {
+        VariableEuler {
+            proposed_ns: config.step_ns,
+            tolerance: config.tolerance,
+            min_step_ns: config.min_step_ns,
+            max_step_ns: config.max_step_ns,
+        }
+    }
+
+    fn advance_exact<S: OdeState, D: Dynamics<S>>(&self, dynamics: &D, x: &S, f0: &S, duration_ns: i64) -> (S, u64) {
+        let (_, doubled, evals) = doubled(dynamics, x, f0, duration_ns);
+        (doubled, evals)
+    }
+
+    fn current_step_ns(&self) -> i64 {
+        self.proposed_ns
+    }
+
+    fn resume_from(&mut self, proposed_ns: i64) {
+        self.proposed_ns = proposed_ns.clamp(self.min_step_ns, self.max_step_ns);
+    }
+
+    fn step<S: OdeState, D: Dynamics<S>>(
         &mut self,
         dynamics: &D,
         t_ns: i64,

@@ -61,25 +61,6 @@ impl<S, F: Fn(&S) -> S> Dynamics<S> for F {
     }
 }
 
-/// Which method a stepper uses; the names are those of the scenario's `integrator.method`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Method {
-    Fixed,
-    Variable,
-    Rk4,
-}
-
-impl Method {
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Fixed => "fixed",
-            Method::Variable => "variable",
-            Method::Rk4 => "rk4",
-        }
-    }
-}
-
 /// Mixed absolute/relative tolerance of the variable step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tolerance {
@@ -121,69 +102,237 @@ pub enum StepError {
     Underflow { time_s: f64, wanted_s: f64, min_s: f64 },
 }
 
-/// A configured integrator with its own step-size state.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Stepper {
-    Fixed(FixedEuler),
-    Variable(VariableEuler),
-    Rk4(Rk4),
+/// How a method chooses its steps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StepControl {
+    /// On the global grid t = n·`step_s` (a step cut by an event ends on it; the next one
+    /// finishes at the next grid point).
+    Grid,
+    /// From a local error estimate: starts at `step_s`, keeps the error within `rtol` and
+    /// `atol`, and the step within [`min_step_s`, `max_step_s`].
+    ErrorEstimate,
 }
 
-impl Stepper {
-    /// Takes one step from `x` at `t_ns` with f(x) = `f0`, never longer than `limit_ns`
-    /// (the distance to the next event, ≥ 1).
-    #[inline(always)]
-    pub fn step<S: OdeState, D: Dynamics<S>>(
+impl StepControl {
+    /// The `[integrator]` keys a method of this kind reads (besides `method`).
+    pub fn keys(self) -> &'static [&'static str] {
+        match self {
+            StepControl::Grid => &["step_s"],
+            StepControl::ErrorEstimate => &["step_s", "rtol", "atol", "min_step_s", "max_step_s"],
+        }
+    }
+}
+
+/// The checked `[integrator]` keys.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IntegratorConfig {
+    pub method: Method,
+    pub step_ns: i64,
+    pub tolerance: Tolerance,
+    pub min_step_ns: i64,
+    pub max_step_ns: i64,
+}
+
+impl IntegratorConfig {
+    /// A fresh stepper; an error-controlled one starts from `step_s`.
+    pub fn stepper(&self) -> Stepper {
+        Stepper::new(self)
+    }
+
+    /// The method and its step (or tolerances), as summaries give it: `fixed Euler h = 0.001 s`,
+    /// `variable Euler, rtol 1e-6, atol 1e-9, h in [0.000001, 0.1] s`.
+    pub fn describe(&self) -> String {
+        let label = self.method.label();
+        match self.method.step_control() {
+            StepControl::ErrorEstimate => format!(
+                "{label}, rtol {:e}, atol {:e}, h in [{}, {}] s",
+                self.tolerance.rtol,
+                self.tolerance.atol,
+                seconds(self.min_step_ns),
+                seconds(self.max_step_ns)
+            ),
+            StepControl::Grid => format!("{label} h = {} s", seconds(self.step_ns)),
+        }
+    }
+}
+
+/// One explicit method: its names, how it steps, and its step.
+pub trait Integrator: Clone + std::fmt::Debug + PartialEq {
+    /// The value of `integrator.method` that selects it.
+    const NAME: &'static str;
+    /// How summaries, `check` and the console name it.
+    const LABEL: &'static str;
+    const STEP_CONTROL: StepControl;
+
+    /// A fresh stepper from the checked keys.
+    fn new(config: &IntegratorConfig) -> Self;
+
+    /// One step from `x` at `t_ns` with f(x) = `f0`, never longer than `limit_ns` (the
+    /// distance to the next event, ≥ 1).
+    fn step<S: OdeState, D: Dynamics<S>>(
         &mut self,
         dynamics: &D,
         t_ns: i64,
         x: &S,
         f0: &S,
         limit_ns: i64,
-    ) -> Result<Step<S>, StepError> {
-        debug_assert!(limit_ns >= 1);
-        match self {
-            Stepper::Fixed(s) => Ok(s.step(t_ns, x, f0, limit_ns)),
-            Stepper::Variable(s) => s.step(dynamics, t_ns, x, f0, limit_ns),
-            Stepper::Rk4(s) => Ok(s.step(dynamics, t_ns, x, f0, limit_ns)),
-        }
-    }
+    ) -> Result<Step<S>, StepError>;
 
-    /// The method's formula over exactly `duration_ns`, without error control: used to
-    /// locate a crossing inside an accepted step. Returns the state and the extra
-    /// right-hand-side calls.
-    pub fn advance_exact<S: OdeState, D: Dynamics<S>>(
-        &self,
-        dynamics: &D,
-        x: &S,
-        f0: &S,
-        duration_ns: i64,
-    ) -> (S, u64) {
-        match self {
-            Stepper::Fixed(_) => (euler::euler(x, f0, duration_ns), 0),
-            Stepper::Variable(_) => {
-                let (_, doubled, evals) = euler::doubled(dynamics, x, f0, duration_ns);
-                (doubled, evals)
+    /// The method's formula over exactly `duration_ns`, without error control (to locate a
+    /// crossing inside an accepted step): the state and the extra right-hand-side calls.
+    fn advance_exact<S: OdeState, D: Dynamics<S>>(&self, dynamics: &D, x: &S, f0: &S, duration_ns: i64) -> (S, u64);
+
+    /// The step the next call will try (before any limit).
+    fn current_step_ns(&self) -> i64;
+
+    /// Carries on from the step another stepper proposed (a `set` of an integrator key
+    /// during a flight); only an error-controlled method has one to carry on from.
+    fn resume_from(&mut self, _proposed_ns: i64) {}
+}
+
+/// Declares the methods: one line per method, `Variant => Type`. It generates [`Method`]
+/// (the names `integrator.method` accepts) and [`Stepper`], the enum over the steppers the
+/// step calls without dynamic dispatch.
+macro_rules! integrators {
+    ($($variant:ident => $integrator:ty),+ $(,)?) => {
+        /// Which method integrates (the value of `integrator.method`).
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+        #[serde(into = "String", try_from = "String")]
+        pub enum Method {
+            $($variant),+
+        }
+
+        impl Method {
+            pub const ALL: &'static [Method] = &[$(Method::$variant),+];
+
+            pub fn name(self) -> &'static str {
+                match self {
+                    $(Method::$variant => <$integrator as Integrator>::NAME),+
+                }
             }
-            Stepper::Rk4(_) => (rk4::rk4(dynamics, x, f0, duration_ns), 3),
-        }
-    }
 
-    pub fn method(&self) -> Method {
-        match self {
-            Stepper::Fixed(_) => Method::Fixed,
-            Stepper::Variable(_) => Method::Variable,
-            Stepper::Rk4(_) => Method::Rk4,
-        }
-    }
+            pub fn label(self) -> &'static str {
+                match self {
+                    $(Method::$variant => <$integrator as Integrator>::LABEL),+
+                }
+            }
 
-    /// The step the next call will try (before any limit), in seconds.
-    pub fn current_step_s(&self) -> f64 {
-        match self {
-            Stepper::Fixed(s) => seconds(s.step_ns()),
-            Stepper::Variable(s) => seconds(s.proposed_ns),
-            Stepper::Rk4(s) => seconds(s.step_ns()),
+            pub fn step_control(self) -> StepControl {
+                match self {
+                    $(Method::$variant => <$integrator as Integrator>::STEP_CONTROL),+
+                }
+            }
         }
+
+        /// A configured integrator with its own step-size state.
+        #[derive(Clone, Debug, PartialEq)]
+        pub enum Stepper {
+            $($variant($integrator)),+
+        }
+
+        impl Stepper {
+            pub fn new(config: &IntegratorConfig) -> Self {
+                match config.method {
+                    $(Method::$variant => Stepper::$variant(<$integrator as Integrator>::new(config))),+
+                }
+            }
+
+            /// See [`Integrator::step`].
+            #[inline(always)]
+            pub fn step<S: OdeState, D: Dynamics<S>>(
+                &mut self,
+                dynamics: &D,
+                t_ns: i64,
+                x: &S,
+                f0: &S,
+                limit_ns: i64,
+            ) -> Result<Step<S>, StepError> {
+                debug_assert!(limit_ns >= 1);
+                match self {
+                    $(Stepper::$variant(s) => s.step(dynamics, t_ns, x, f0, limit_ns)),+
+                }
+            }
+
+            /// See [`Integrator::advance_exact`].
+            pub fn advance_exact<S: OdeState, D: Dynamics<S>>(
+                &self,
+                dynamics: &D,
+                x: &S,
+                f0: &S,
+                duration_ns: i64,
+            ) -> (S, u64) {
+                match self {
+                    $(Stepper::$variant(s) => s.advance_exact(dynamics, x, f0, duration_ns)),+
+                }
+            }
+
+            pub fn method(&self) -> Method {
+                match self {
+                    $(Stepper::$variant(_) => Method::$variant),+
+                }
+            }
+
+            /// The step the next call will try (before any limit), in seconds.
+            pub fn current_step_s(&self) -> f64 {
+                match self {
+                    $(Stepper::$variant(s) => seconds(s.current_step_ns())),+
+                }
+            }
+
+            /// A stepper for changed keys that carries on from this one's step where it
+            /// can (an error-controlled method keeps its proposed step, within its bounds).
+            pub fn succeeded_by(&self, config: &IntegratorConfig) -> Stepper {
+                let mut next = Stepper::new(config);
+                if self.method().step_control() == StepControl::ErrorEstimate {
+                    let proposed_ns = match self {
+                        $(Stepper::$variant(s) => s.current_step_ns()),+
+                    };
+                    match &mut next {
+                        $(Stepper::$variant(s) => s.resume_from(proposed_ns)),+
+                    }
+                }
+                next
+            }
+        }
+    };
+}
+
+// The methods `integrator.method` can name: adding one is its file beside this one and one
+// line here.
+integrators! {
+    Fixed => FixedEuler,
+    Variable => VariableEuler,
+    Rk4 => Rk4,
+}
+
+/// The method `integrator.method` names when a scenario does not.
+impl Default for Method {
+    fn default() -> Self {
+        Method::Fixed
+    }
+}
+
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A name that is no integration method.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown variant `{0}`, expected one of {list}", list = Method::ALL.iter().map(|m| format!("`{}`", m.name())).collect::<Vec<_>>().join(", "))]
+pub struct UnknownMethod(pub String);
+
+impl From<Method> for String {
+    fn from(method: Method) -> String {
+        method.name().to_string()
+    }
+}
+
+impl TryFrom<String> for Method {
+    type Error = UnknownMethod;
+    fn try_from(name: String) -> Result<Self, UnknownMethod> {
+        Method::ALL.iter().copied().find(|m| m.name() == name).ok_or(UnknownMethod(name))
     }
 }
 

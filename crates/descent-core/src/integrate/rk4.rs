@@ -2,7 +2,7 @@
 //! methods, but the high-accuracy reference that `descent compare` measures Euler against.
 
 use super::euler::GridCursor;
-use super::{Dynamics, OdeState, Step, seconds};
+use super::{Dynamics, Integrator, IntegratorConfig, OdeState, Step, StepControl, StepError, seconds};
 
 /// One RK4 step of `duration_ns` from `x` with f(x) = `f0` (three more calls).
 pub(crate) fn rk4<S: OdeState, D: Dynamics<S>>(dynamics: &D, x: &S, f0: &S, duration_ns: i64) -> S {
@@ -26,23 +26,41 @@ impl Rk4 {
     pub fn step_ns(&self) -> i64 {
         self.grid.step_ns()
     }
+}
 
-    pub fn step<S: OdeState, D: Dynamics<S>>(
+impl Integrator for Rk4 {
+    const NAME: &'static str = "rk4";
+    const LABEL: &'static str = "RK4";
+    const STEP_CONTROL: StepControl = StepControl::Grid;
+
+    fn new(config: &IntegratorConfig) -> Self {
+        Rk4::new(config.step_ns)
+    }
+
+    fn advance_exact<S: OdeState, D: Dynamics<S>>(&self, dynamics: &D, x: &S, f0: &S, duration_ns: i64) -> (S, u64) {
+        (rk4(dynamics, x, f0, duration_ns), 3)
+    }
+
+    fn current_step_ns(&self) -> i64 {
+        self.grid.step_ns()
+    }
+
+    fn step<S: OdeState, D: Dynamics<S>>(
         &mut self,
         dynamics: &D,
         t_ns: i64,
         x: &S,
         f0: &S,
         limit_ns: i64,
-    ) -> Step<S> {
+    ) -> Result<Step<S>, StepError> {
         let duration_ns = (self.grid.next_after(t_ns) - t_ns).min(limit_ns);
-        Step {
+        Ok(Step {
             state: rk4(dynamics, x, f0, duration_ns),
             duration_ns,
             duration_s: seconds(duration_ns),
             rhs_evaluations: 3,
             rejected: 0,
             error_ratio: None,
-        }
+        })
     }
 }

@@ -677,14 +677,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         self.motion = M::new(&updated.model, &updated.attitude);
         self.refresh_decay_rates();
         if updated.integrator != self.scenario.config().integrator {
-            let proposed_ns = match &self.stepper {
-                Stepper::Variable(v) => Some(v.proposed_ns),
-                _ => None,
-            };
-            self.stepper = updated.integrator.stepper();
-            if let (Stepper::Variable(v), Some(p)) = (&mut self.stepper, proposed_ns) {
-                v.proposed_ns = p.clamp(v.min_step_ns, v.max_step_ns);
-            }
+            self.stepper = self.stepper.succeeded_by(&updated.integrator);
         }
         if updated.control.period_ns != self.scenario.config().control.period_ns {
             self.next_period_ns = crate::integrate::next_grid_point(self.t_ns, updated.control.period_ns);

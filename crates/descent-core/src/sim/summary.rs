@@ -249,7 +249,7 @@ impl Summary {
             steps: counters.steps,
             rejected_steps: counters.rejected_steps,
             rhs_evaluations: counters.rhs_evaluations,
-            integrator: describe_integrator(sim),
+            integrator: sim.config().integrator.describe(),
             thrusters: sim.config().thrusters.mode,
             control: sim.control_mode(),
             attitude_model: match sim.config().attitude.model {
@@ -262,24 +262,6 @@ impl Summary {
         };
         summary.warnings = warnings_of(&summary, at_parachute);
         summary
-    }
-}
-
-fn describe_integrator<M: AttitudeModel, S: Reconfigurable>(sim: &Sim<M, S>) -> String {
-    let config = &sim.config().integrator;
-    match config.method {
-        crate::integrate::Method::Variable => format!(
-            "variable Euler, rtol {:e}, atol {:e}, h in [{}, {}] s",
-            config.tolerance.rtol,
-            config.tolerance.atol,
-            seconds(config.min_step_ns),
-            seconds(config.max_step_ns)
-        ),
-        method => format!(
-            "{} h = {} s",
-            if method == crate::integrate::Method::Rk4 { "RK4" } else { "fixed Euler" },
-            seconds(config.step_ns)
-        ),
     }
 }
 

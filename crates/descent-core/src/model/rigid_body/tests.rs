@@ -2,7 +2,7 @@
 //! dynamic pressure and a frozen trajectory (test-only, built here) isolate the attitude.
 
 use super::*;
-use crate::integrate::{OdeState, Rk4};
+use crate::integrate::{Integrator, OdeState, Rk4};
 use crate::model::{Aero, Atmosphere, Planet, Vehicle};
 
 const STEP_NS: i64 = 1_000_000;
@@ -65,7 +65,7 @@ fn fly_frozen(
     let mut x = x0;
     for i in 0..steps {
         let f0 = dynamics(&x);
-        x = stepper.step(&dynamics, i as i64 * STEP_NS, &x, &f0, i64::MAX).state;
+        x = stepper.step(&dynamics, i as i64 * STEP_NS, &x, &f0, i64::MAX).unwrap().state;
         assert!(x.is_finite(), "non-finite at step {i}: {x:?}");
         each(&x);
     }
@@ -289,7 +289,7 @@ fn in_near_vacuum_alpha_follows_the_turning_velocity() {
     let mut worst: f64 = 0.0;
     for i in 0..200_000 {
         let f0 = dynamics(&x);
-        x = stepper.step(&dynamics, i * STEP_NS, &x, &f0, i64::MAX).state;
+        x = stepper.step(&dynamics, i * STEP_NS, &x, &f0, i64::MAX).unwrap().state;
         let delta = x.flight_path_rad - x.downrange_rad - beta0;
         let expected = start.alpha_rad.cos() * delta.cos() + start.alpha_rad.sin() * delta.sin() * cos_psi;
         worst = worst.max((RigidDynamics::view(&x, 0.0).alpha_rad.cos() - expected).abs());
@@ -328,7 +328,7 @@ fn pulse_train_envelope(sign: f64) -> (f64, f64) {
         };
         for _ in 0..250 {
             let f0 = dynamics(&x);
-            x = stepper.step(&dynamics, t_ns, &x, &f0, i64::MAX).state;
+            x = stepper.step(&dynamics, t_ns, &x, &f0, i64::MAX).unwrap().state;
             t_ns += STEP_NS;
         }
     }
