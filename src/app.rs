@@ -7,7 +7,9 @@ use std::io::IsTerminal;
 use crate::cli::{Cli, Command, RunArgs};
 use crate::run::{campaign, check, compare, compare_models, headless, report, summarize, sweep};
 use crate::session::options::{CampaignOptions, ConsoleOptions, OutputOptions, SweepOptions};
-use crate::session::{Failure, Outcome, Tell, campaign_case, load_journal, load_scenario, print, say};
+use descent_scenario::Briefing;
+
+use crate::session::{Failure, Outcome, campaign_case, load_journal, load_scenario, print, say};
 
 /// Runs the command line; the outcome or the failure carries the exit code.
 pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
@@ -17,7 +19,7 @@ pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
         Some(Command::Sim(args)) => {
             let mut scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
             if let Some(index) = args.run_index {
-                let tell = if args.output.quiet { Tell::Nothing } else { Tell::Everything };
+                let tell = (!args.output.quiet).then_some(Briefing::Full);
                 scenario = campaign_case(&scenario, args.seed, index, tell)?;
             }
             headless::run(scenario, &OutputOptions::from(&args.output))
@@ -70,11 +72,8 @@ fn console(args: &RunArgs) -> Result<Outcome, Failure> {
             let name = args.scenario.as_deref().unwrap_or(descent_scenario::builtin::DEFAULT);
             let mut scenario = load_scenario(name, &args.set)?;
             if let Some(index) = args.run_index {
-                let tell = match (args.output.quiet, args.drill) {
-                    (true, _) => Tell::Nothing,
-                    (false, true) => Tell::HidingFaults,
-                    (false, false) => Tell::Everything,
-                };
+                let briefing = if args.drill { Briefing::Drill } else { Briefing::Full };
+                let tell = (!args.output.quiet).then_some(briefing);
                 scenario = campaign_case(&scenario, args.seed, index, tell)?;
             }
             (scenario, None)

@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
+use descent_scenario::Briefing;
 
 use crate::session::EXIT_CODES;
 use crate::session::options::{
@@ -278,7 +279,8 @@ impl From<&OutputArgs> for OutputOptions {
 
 impl From<&RunArgs> for ConsoleOptions {
     fn from(args: &RunArgs) -> Self {
-        Self { drill: args.drill }
+        let briefing = if args.drill { Briefing::Drill } else { Briefing::Full };
+        Self { briefing }
     }
 }
 

@@ -711,7 +711,7 @@ fn a_drill_needs_faults_to_hide() {
 #[test]
 fn a_campaign_cases_journal_replays_bit_for_bit_headless_and_in_run() {
     use descent_core::control::{ControlMode, JetId};
-    use descent::session::{Flight, Interrupt, Tell, campaign_case};
+    use descent::session::{Flight, Interrupt, campaign_case};
     use descent_core::sim::Command as SimCommand;
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("case.journal.toml");
@@ -720,7 +720,7 @@ fn a_campaign_cases_journal_replays_bit_for_bit_headless_and_in_run() {
         &[descent_scenario::Override::parse("end.max_time_s=60").unwrap()],
     )
     .unwrap();
-    let case = campaign_case(&base, 3, 52, Tell::Nothing).unwrap();
+    let case = campaign_case(&base, 3, 52, None).unwrap();
     let never = Interrupt::never();
     let mut flight = Flight::new(case, (), Vec::new()).journaled(path.clone(), String::new());
     flight.advance_to(descent_core::integrate::ticks(7.0) + 99, &never).unwrap();

@@ -17,7 +17,7 @@ use descent_record::rerun::{
 use descent_record::{MemoryRecorder, Recorder};
 use descent_scenario::{KeyPath, Override, load};
 use descent::session::Sim;
-use descent_core::sim::{Command, Summary};
+use descent_core::sim::{Command, EndReason, Summary};
 use rerun::blueprint::components::{QueryExpression, TimeRange, ViewClass, VisibleTimeRange};
 use rerun::external::re_log_encoding::DecoderApp;
 use rerun::external::re_sdk_types::blueprint::archetypes::{
@@ -78,7 +78,7 @@ fn a_recording_reads_back_with_the_sdk_decoder_bit_exact() {
     let path = dir.path().join("new/folder/run.rrd");
     // More than one batch of samples (2048) so several chunks per entity are read back.
     let (memory, summary) = record(&["end.max_time_s=300", "output.sample_every_s=0.05"], &path);
-    assert_eq!(summary.end_reason, descent_core::sim::RunEnd::Parachute);
+    assert_eq!(summary.end_reason, descent_core::sim::RunEnd::PARACHUTE);
     let (rows, statics) = read_scalars(&path);
 
     for entity in ["/scenario", "/summary", "/world/capsule/body"] {

@@ -20,7 +20,7 @@ use descent_scenario::dispersion::{DispersionError, Dispersions, Draw};
 use crate::session::options::CampaignOptions;
 use crate::session::outputs::{RECORDINGS_FOLDER, default_recording_path};
 use crate::session::{Failure, Finished, Flight, Interrupt, Outcome, interrupt, print, say};
-use descent_core::sim::{RunEnd, Summary};
+use descent_core::sim::{EndReason, RunEnd, Summary};
 
 /// One run of a campaign.
 #[derive(Clone, Debug)]
@@ -143,7 +143,7 @@ pub fn run(base: Scenario, campaign: &CampaignOptions) -> Result<Outcome, Failur
                 }
                 let result = run_one(&base, &dispersions, campaign.seed, index);
                 let interrupted =
-                    result.summary.as_ref().is_some_and(|s| s.end_reason == RunEnd::Interrupted);
+                    result.summary.as_ref().is_some_and(|s| s.end_reason == RunEnd::Ended(EndReason::Interrupted));
                 progress.inc(1);
                 (!interrupted).then_some(result)
             })

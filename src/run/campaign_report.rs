@@ -50,7 +50,7 @@ impl RunRow {
     /// (infinite for a run without an outcome or that did not reach the parachute).
     pub fn badness(&self, limits: Limits) -> f64 {
         let Ok(o) = &self.outcome else { return f64::INFINITY };
-        if o.end_reason != RunEnd::Parachute {
+        if o.end_reason != RunEnd::PARACHUTE {
             return f64::INFINITY;
         }
         let ratio = |value: f64, limit: f64| if limit > 0.0 { value.abs() / limit } else { value.abs() };
@@ -97,9 +97,9 @@ fn worst_first(rows: &[RunRow], limits: Limits) -> Vec<&RunRow> {
 /// The quantities the percentile table lists, and how each is read from an outcome.
 type Pick = fn(&RowOutcome) -> Option<f64>;
 const COLUMNS: [(&str, Pick); 6] = [
-    ("|alpha| at deploy (rad)", |o| (o.end_reason == RunEnd::Parachute).then_some(o.alpha_end_rad.abs())),
+    ("|alpha| at deploy (rad)", |o| (o.end_reason == RunEnd::PARACHUTE).then_some(o.alpha_end_rad.abs())),
     ("|omega_x| at deploy (rad/s)", |o| {
-        (o.end_reason == RunEnd::Parachute).then_some(o.omega_x_end_rad_s.abs())
+        (o.end_reason == RunEnd::PARACHUTE).then_some(o.omega_x_end_rad_s.abs())
     }),
     ("alpha settle time (s)", |o| o.alpha_settle_s),
     ("omega_x settle time (s)", |o| o.omega_x_settle_s),

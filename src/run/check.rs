@@ -6,7 +6,7 @@ use std::fmt::Write;
 use descent_core::analysis;
 use descent_core::control::{ControlMode, LawKind};
 use descent_core::integrate::{StepControl, seconds};
-use descent_scenario::{Faults, Scenario};
+use descent_scenario::{Briefing, Scenario};
 use descent_core::sim::NO_GAINS;
 
 pub fn describe(s: &Scenario) -> String {
@@ -121,7 +121,7 @@ pub fn describe(s: &Scenario) -> String {
     }
     if !s.config.events.is_empty() {
         let _ = writeln!(out, "events:");
-        for line in s.event_lines(Faults::Shown) {
+        for line in s.event_lines(Briefing::Full) {
             let _ = writeln!(out, "  {line}");
         }
     }

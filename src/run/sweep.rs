@@ -10,7 +10,7 @@ use descent_record::{CsvTable, shortest};
 use descent_scenario::{Override, Scenario};
 use crate::session::options::{Range, SweepOptions};
 use crate::session::{Failure, Interrupt, Outcome, interrupt, print, say};
-use descent_core::sim::{RunEnd, Summary};
+use descent_core::sim::{EndReason, RunEnd, Summary};
 
 /// A grid point whose flight failed while running.
 #[derive(Debug, thiserror::Error)]
@@ -76,7 +76,7 @@ pub fn run(base: Scenario, options: &SweepOptions) -> Result<Outcome, Failure> {
                     return None;
                 }
                 let summary = super::campaign::fly(scenario, Vec::new(), &Interrupt::signals()).summary;
-                if summary.end_reason == RunEnd::Interrupted {
+                if summary.end_reason == RunEnd::Ended(EndReason::Interrupted) {
                     return None;
                 }
                 let outcome = match &summary.error {

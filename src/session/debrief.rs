@@ -66,7 +66,7 @@ mod tests {
 
     fn case() -> Scenario {
         let base = descent_scenario::load("bakry2022-dispersed", &[]).unwrap();
-        super::super::campaign_case(&base, 3, 5, super::super::Tell::Nothing).unwrap()
+        super::super::campaign_case(&base, 3, 5, None).unwrap()
     }
 
     #[test]

@@ -362,7 +362,7 @@ mod tests {
             descent_scenario::load("bakry2022-dispersed", &[Override::parse("end.max_time_s=60").unwrap()])
                 .unwrap();
         // Seed 3, run 52 draws transverse+ failing off at 48.7 s: the fault must come back too.
-        let case = super::super::campaign_case(&base, 3, 52, super::super::Tell::Nothing).unwrap();
+        let case = super::super::campaign_case(&base, 3, 52, None).unwrap();
         assert!(case.has_jet_faults(), "{:?}", case.config.events);
         let never = Interrupt::never();
         let mut original = Flight::new(case.clone(), MemoryRecorder::default(), Vec::new())
@@ -396,7 +396,7 @@ mod tests {
     #[test]
     fn a_master_seed_beyond_toml_integers_survives_the_journal() {
         let base = descent_scenario::load("bakry2022-dispersed", &[]).unwrap();
-        let case = super::super::campaign_case(&base, u64::MAX, 2, super::super::Tell::Nothing).unwrap();
+        let case = super::super::campaign_case(&base, u64::MAX, 2, None).unwrap();
         let journal = Journal::new(&case, String::new());
         let back = Journal::from_toml(&journal.to_toml().unwrap()).unwrap();
         let run = back.campaign.unwrap();
@@ -422,7 +422,7 @@ mod tests {
         let mut journal = Journal::new(&scenario(), String::new());
         journal.commands.push(descent_scenario::journal::JournalLine {
             t_ns: 1_500,
-            action: descent_scenario::journal::Action::Mark { note: "odd".into() },
+            action: descent_scenario::journal::JournalCommand::Mark { note: "odd".into() },
         });
         let replayer = journal.replayer().unwrap();
         let mut flight = Flight::new(scenario(), (), Vec::new()).replaying(replayer);

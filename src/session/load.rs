@@ -6,7 +6,7 @@ use std::path::Path;
 
 use super::{Failure, say};
 use descent_scenario::dispersion::Dispersions;
-use descent_scenario::{Override, Scenario};
+use descent_scenario::{Briefing, Override, Scenario};
 use descent_core::sim::Replayer;
 use descent_scenario::journal::Journal;
 
@@ -36,33 +36,27 @@ pub fn journal_scenario(journal: &Journal) -> Result<Scenario, Failure> {
     let overrides = journal.parsed_overrides().map_err(|e| fail(&e))?;
     let scenario = descent_scenario::from_source(journal.source(), &overrides).map_err(|e| fail(&e))?;
     match journal.campaign {
-        Some(run) => campaign_case(&scenario, run.seed, run.run_index, Tell::Nothing),
+        Some(run) => campaign_case(&scenario, run.seed, run.run_index, None),
         None => Ok(scenario),
     }
 }
 
-/// What [`campaign_case`] tells the user of the run it draws.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Tell {
-    Nothing,
-    /// The drawn values and the jet failures with their jets and times.
-    Everything,
-    /// A drill: the drawn values, and that any jet failures are hidden until they happen.
-    HidingFaults,
-}
-
-/// Run `index` of a campaign with master seed `seed`, as `descent mc` flies it, telling
-/// the user of the draw as `tell` says.
-pub fn campaign_case(base: &Scenario, seed: u64, index: u64, tell: Tell) -> Result<Scenario, Failure> {
+/// Run `index` of a campaign with master seed `seed`, as `descent mc` flies it. With a
+/// briefing, the user is told the drawn values and, unless it is a drill, the jet faults
+/// drawn with their jets and times.
+pub fn campaign_case(
+    base: &Scenario,
+    seed: u64,
+    index: u64,
+    briefing: Option<Briefing>,
+) -> Result<Scenario, Failure> {
     let dispersions = Dispersions::parse(base).map_err(Failure::setup)?;
     let draw = dispersions.draw(seed, index).map_err(|e| Failure::setup(anyhow::anyhow!(e)))?;
     let scenario = draw.apply(base).map_err(Failure::setup)?;
-    if tell == Tell::Nothing {
-        return Ok(scenario);
-    }
+    let Some(briefing) = briefing else { return Ok(scenario) };
     let values: Vec<String> = draw.values.iter().map(|(k, v)| format!("{k} = {v}")).collect();
     say(&format!("run {index} of seed {seed} (run seed {:#018x}): {}", draw.seed, values.join(", ")));
-    if tell == Tell::HidingFaults {
+    if briefing == Briefing::Drill {
         // Not even whether there are any: that would be a clue too.
         say("jet failures: hidden until they happen (a drill)");
     } else if !draw.failures.is_empty() {

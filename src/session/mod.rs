@@ -16,7 +16,7 @@ pub mod say;
 pub use debrief::Debrief;
 pub use flight::{Finished, Flight};
 pub use interrupt::Interrupt;
-pub use load::{Tell, campaign_case, journal_scenario, load_journal, load_scenario};
+pub use load::{campaign_case, journal_scenario, load_journal, load_scenario};
 pub use outcome::{EXIT_CODES, Failure, Outcome};
 pub use say::{print, say};
 

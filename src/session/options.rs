@@ -35,9 +35,9 @@ pub struct OutputOptions {
 /// What the console is asked for beyond a run's outputs.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct ConsoleOptions {
-    /// A drill: the scheduled jet faults are hidden until they happen, and the flight ends
-    /// with a debrief against the law alone.
-    pub drill: bool,
+    /// What the operator is told of the jet faults to come; a drill hides them until they
+    /// happen, and the flight ends with a debrief against the law alone.
+    pub briefing: descent_scenario::Briefing,
 }
 
 /// What a campaign asks for.

@@ -22,7 +22,7 @@ use std::time::{Duration, Instant};
 use ratatui::DefaultTerminal;
 use ratatui::crossterm::event::Event;
 
-use descent_scenario::{Faults, Scenario};
+use descent_scenario::{Briefing, Scenario};
 use crate::session::options::{ConsoleOptions, OutputOptions};
 use crate::session::outputs::{self, RecordByDefault};
 use crate::session::{Debrief, Failure, Flight, Interrupt, Outcome, interrupt, journal_scenario, print, say};
@@ -71,12 +71,12 @@ pub fn run(
     for note in console.notes() {
         say(note);
     }
-    Outcome::of_run(console.session.flight.sim().status(), &summary)
+    Outcome::of_run(console.current.flight.sim().status(), &summary)
 }
 
 /// One flight in the console: the flight driver with the console's history as its view,
 /// and what the console says about its outputs.
-struct Session {
+struct ConsoleFlight {
     flight: Flight<History>,
     recording_label: String,
     recording_path: Option<PathBuf>,
@@ -111,7 +111,7 @@ fn fresh_history(opening: &[String]) -> History {
     history
 }
 
-impl Session {
+impl ConsoleFlight {
     /// A new flight; `first_note` goes to the top of its log, before the flight's own lines.
     fn start(
         scenario: Scenario,
@@ -120,8 +120,8 @@ impl Session {
         first_note: Option<&str>,
         options: ConsoleOptions,
     ) -> Result<Self, Failure> {
-        let faults = if options.drill { Faults::Hidden } else { Faults::Shown };
-        let shown = if options.drill { scenario.drill_view() } else { scenario.clone() };
+        let faults = options.briefing;
+        let shown = if options.briefing == Briefing::Drill { scenario.drill_view() } else { scenario.clone() };
         // A console flight can be rewound: its recording keeps what it logged.
         let mut output = output.clone();
         output.recording.rewindable = true;
@@ -151,7 +151,7 @@ impl Session {
             flight = flight.replaying(replayer);
         }
         let replay_expected = flight.is_replaying().then(|| flight.expected().cloned());
-        let mut session = Self {
+        let mut current = Self {
             flight,
             recording_label,
             recording_path: outputs.recording_path,
@@ -160,8 +160,8 @@ impl Session {
             opening,
         };
         // Start the flight (the entry sample, the commands due at t = 0).
-        session.advance_to(0);
-        Ok(session)
+        current.advance_to(0);
+        Ok(current)
     }
 
     /// Whole steps up to `target_ns`; a journal that stops fitting hands over the controls.
@@ -217,7 +217,7 @@ impl Session {
 }
 
 struct Console {
-    session: Session,
+    current: ConsoleFlight,
     input: terminal::Input,
     /// The terminal hung up or failed: the flight ends without writing to it again.
     terminal_gone: bool,
@@ -241,13 +241,13 @@ impl Console {
         options: ConsoleOptions,
     ) -> Result<Self, Failure> {
         let replaying = replayer.is_some();
-        let session = Session::start(scenario, &output, replayer, None, options)?;
+        let current = ConsoleFlight::start(scenario, &output, replayer, None, options)?;
         let clock = Instant::now();
-        let completions = session.flight.sim().scenario().settable_keys();
+        let completions = current.flight.sim().scenario().settable_keys();
         let app = App { replaying, completions, ..App::default() };
         Ok(Self {
-            pacer: Pacer::new(0.0, session.flight.sim().t_ns()),
-            session,
+            pacer: Pacer::new(0.0, current.flight.sim().t_ns()),
+            current,
             input: terminal::Input::spawn(),
             terminal_gone: false,
             app,
@@ -270,13 +270,13 @@ impl Console {
             let frame_start = self.now_s();
             self.advance(frame_start);
             self.app.tick();
-            if let Some((level, text)) = self.session.replay_verdict() {
+            if let Some((level, text)) = self.current.replay_verdict() {
                 self.log(level, text.clone());
                 self.app.say(text);
                 self.app.replaying = false;
             }
-            if self.debrief.is_none() && !self.session.flight.sim().is_running() {
-                self.debrief = self.debrief_of(self.session.flight.sim().summary());
+            if self.debrief.is_none() && !self.current.flight.sim().is_running() {
+                self.debrief = self.debrief_of(self.current.flight.sim().summary());
             }
             // SIGTERM/SIGHUP, or a terminal that went away: close down cleanly.
             if terminal::hung_up() || self.input.disconnected() {
@@ -299,23 +299,23 @@ impl Console {
     /// how it went.
     fn advance(&mut self, now_s: f64) {
         let Some(target) = self.pacer.target_ns(now_s) else { return };
-        if !self.session.flight.sim().is_running() {
+        if !self.current.flight.sim().is_running() {
             return;
         }
-        let start_ns = self.session.flight.sim().t_ns();
+        let start_ns = self.current.flight.sim().t_ns();
         let chunk_ns = descent_core::integrate::ticks(
-            (self.session.flight.sim().stepper().current_step_s() * 1000.0).max(1e-3),
+            (self.current.flight.sim().stepper().current_step_s() * 1000.0).max(1e-3),
         );
         let compute_start = self.now_s();
-        while self.session.flight.sim().is_running() && self.session.flight.sim().t_ns() < target {
-            let goal = target.min(self.session.flight.sim().t_ns().saturating_add(chunk_ns));
-            self.session.advance_to(goal);
+        while self.current.flight.sim().is_running() && self.current.flight.sim().t_ns() < target {
+            let goal = target.min(self.current.flight.sim().t_ns().saturating_add(chunk_ns));
+            self.current.advance_to(goal);
             if self.now_s() - compute_start > STEP_BUDGET_S {
                 break;
             }
         }
         let compute_s = self.now_s() - compute_start;
-        let sim_ns = self.session.flight.sim().t_ns();
+        let sim_ns = self.current.flight.sim().t_ns();
         let advanced_s = (sim_ns - start_ns) as f64 * 1e-9;
         let speed = (compute_s > 0.0 && advanced_s > 0.0).then(|| advanced_s / compute_s);
         let dropped = self.pacer.settle(self.now_s(), sim_ns);
@@ -323,8 +323,8 @@ impl Console {
     }
 
     fn log(&mut self, level: Level, text: impl Into<String>) {
-        let time_s = self.session.flight.sim().time_s();
-        self.session.flight.view_mut().note(time_s, level, text);
+        let time_s = self.current.flight.sim().time_s();
+        self.current.flight.view_mut().note(time_s, level, text);
     }
 
     fn handle_input(&mut self, deadline_s: f64) -> std::io::Result<()> {
@@ -348,11 +348,11 @@ impl Console {
     }
 
     fn act(&mut self, action: Action) {
-        let Some(effect) = self.app.update(action, self.session.flight.sim()) else { return };
-        let (now, t) = (self.now_s(), self.session.flight.sim().t_ns());
+        let Some(effect) = self.app.update(action, self.current.flight.sim()) else { return };
+        let (now, t) = (self.now_s(), self.current.flight.sim().t_ns());
         match effect {
             Effect::Sim(command) => {
-                if let Err(e) = self.session.flight.apply(command) {
+                if let Err(e) = self.current.flight.apply(command) {
                     self.refuse(format!("refused: {e}"));
                 }
             }
@@ -362,8 +362,8 @@ impl Console {
             }
             Effect::Resume => self.pacer.resume(now, t),
             Effect::StepOnce => {
-                let period_ns = self.session.flight.sim().config().control.period_ns;
-                self.session.advance_to(t.saturating_add(period_ns));
+                let period_ns = self.current.flight.sim().config().control.period_ns;
+                self.current.advance_to(t.saturating_add(period_ns));
             }
             Effect::Faster | Effect::Slower => {
                 if effect == Effect::Faster {
@@ -377,12 +377,12 @@ impl Console {
             Effect::Restart => self.restart(),
             Effect::WriteScenario => self.write_scenario(),
             Effect::TakeOver => {
-                self.session.flight.take_over();
-                self.session.replay_expected = None;
+                self.current.flight.take_over();
+                self.current.replay_expected = None;
                 self.log(Level::Info, "operator took over from the journal");
             }
-            Effect::Quit => self.session.flight.quit(),
-            Effect::Interrupt => self.session.flight.interrupt(),
+            Effect::Quit => self.current.flight.quit(),
+            Effect::Interrupt => self.current.flight.interrupt(),
             Effect::Refused(why) => self.refuse(why),
         }
     }
@@ -394,7 +394,7 @@ impl Console {
     }
 
     fn write_scenario(&mut self) {
-        let (level, text) = match write_scenario::write_scenario(self.session.flight.sim()) {
+        let (level, text) = match write_scenario::write_scenario(self.current.flight.sim()) {
             Ok(path) => (
                 Level::Info,
                 format!(
@@ -413,10 +413,10 @@ impl Console {
     /// Back `seconds` of sim time: the flight is re-flown from the journal up to there and
     /// lands paused, with the operator at the controls.
     fn rewind(&mut self, seconds: f64) {
-        let t_ns = self.session.flight.sim().t_ns();
+        let t_ns = self.current.flight.sim().t_ns();
         let to_ns = t_ns.saturating_sub(descent_core::integrate::ticks(seconds)).max(0);
         let earlier: Vec<Tick> = self
-            .session
+            .current
             .flight
             .view()
             .ticks
@@ -425,12 +425,12 @@ impl Console {
             .cloned()
             .collect();
         let started = Instant::now();
-        match self.session.flight.rewind(to_ns, fresh_history(&self.session.opening)) {
+        match self.current.flight.rewind(to_ns, fresh_history(&self.current.opening)) {
             Ok(rewound) => {
                 let took_ms = started.elapsed().as_secs_f64() * 1e3;
                 let (from_s, to_s) =
                     (descent_core::integrate::seconds(rewound.from_ns), descent_core::integrate::seconds(rewound.to_ns));
-                let view = self.session.flight.view_mut();
+                let view = self.current.flight.view_mut();
                 for tick in earlier {
                     view.ticks.push(tick);
                 }
@@ -461,15 +461,15 @@ impl Console {
                 return;
             }
         };
-        self.session.finish();
-        self.finished_notes.append(&mut self.session.notes);
+        self.current.finish();
+        self.finished_notes.append(&mut self.current.notes);
         let mut output = self.output.clone();
         if let Some(path) = &output.recording.record {
             output.recording.record = Some(next_free(path));
         }
-        match Session::start(initial, &output, None, Some("restarted"), self.options) {
-            Ok(session) => {
-                self.session = session;
+        match ConsoleFlight::start(initial, &output, None, Some("restarted"), self.options) {
+            Ok(current) => {
+                self.current = current;
                 self.debrief = None;
                 let completions = std::mem::take(&mut self.app.completions);
                 let set_history = std::mem::take(&mut self.app.set_history);
@@ -486,7 +486,7 @@ impl Console {
 
     /// The scenario the flight started with (before the operator's `set`s), from its journal.
     fn initial_scenario(&self) -> Result<Scenario, Failure> {
-        match self.session.flight.journal() {
+        match self.current.flight.journal() {
             Some(journal) => journal_scenario(journal),
             None => Err(Failure::setup(anyhow::anyhow!("the flight has no journal"))),
         }
@@ -495,7 +495,7 @@ impl Console {
     /// The debrief of a drill or a campaign case's flight that ended with `operator`: the
     /// same case flown by the law alone beside it; none for other flights.
     fn debrief_of(&self, operator: descent_core::sim::Summary) -> Option<Debrief> {
-        if !self.options.drill && self.session.flight.sim().scenario().case.is_none() {
+        if self.options.briefing == Briefing::Full && self.current.flight.sim().scenario().case.is_none() {
             return None;
         }
         let initial = self.initial_scenario().ok()?;
@@ -515,9 +515,9 @@ impl Console {
         let warp = self.pacer.warp_label();
         Screen {
             app: &self.app,
-            sim: self.session.flight.sim(),
-            flight: self.session.flight.view(),
-            recording: &self.session.recording_label,
+            sim: self.current.flight.sim(),
+            flight: self.current.flight.view(),
+            recording: &self.current.recording_label,
             pace: Pace { warp, reading: self.meter.reading(self.pacer.warp(), self.pacer.paused()) },
             theme: self.theme,
             debrief: self.debrief.as_ref(),
@@ -525,8 +525,8 @@ impl Console {
     }
 
     fn finish(&mut self) -> descent_core::sim::Summary {
-        let summary = self.session.finish();
-        self.finished_notes.append(&mut self.session.notes);
+        let summary = self.current.finish();
+        self.finished_notes.append(&mut self.current.notes);
         summary
     }
 

@@ -42,7 +42,7 @@ pub struct FlightExtras<'a> {
 /// How to build the columns of one track: its series' paths (in the track's column order),
 /// the prefix of every path (empty for the flight, `/rewind/<n>` for a branch) and, for
 /// the flight, its extras.
-pub struct Layout<'a> {
+pub struct TrackColumns<'a> {
     pub series: &'a [&'static str],
     pub prefix: &'a str,
     pub flight: Option<FlightExtras<'a>>,
@@ -50,7 +50,7 @@ pub struct Layout<'a> {
 
 type Built = Result<(), SerializationError>;
 
-impl Layout<'_> {
+impl TrackColumns<'_> {
     /// The columns of `track`'s rows from `from` on (none for what has no new rows).
     pub fn columns(&self, track: &Track, from: &Cursor) -> Result<Vec<Columns>, SerializationError> {
         let mut out = Vec::new();

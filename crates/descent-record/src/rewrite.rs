@@ -13,7 +13,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use rerun::blueprint::BlueprintActivation;
 use rerun::{RecordingStream, SerializationError};
 
-use super::columns::{Columns, FlightExtras, Layout, LimitSeries, text_columns};
+use super::columns::{Columns, FlightExtras, TrackColumns, LimitSeries, text_columns};
 use super::entities::{REWINDS, branch};
 use super::rrd_file::SinkHealth;
 use super::streams::{Output, RerunError};
@@ -88,7 +88,7 @@ impl Shape {
             None => Some(FlightExtras { limits: &self.limits, plume_length_m: self.plume_length_m }),
             Some(_) => None,
         };
-        Layout { series: &series, prefix: &prefix, flight }.columns(track, from)
+        TrackColumns { series: &series, prefix: &prefix, flight }.columns(track, from)
     }
 }
 

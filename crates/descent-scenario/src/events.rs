@@ -13,17 +13,19 @@ pub const HIDDEN_FAULT: &str = "jet fault: hidden until it happens";
 /// drew none or several, since even that is a clue.
 pub const HIDDEN_DRAWN_FAULTS: &str = "jet faults the campaign drew, if any: hidden until they happen";
 
-/// Whether the event list shows the jet faults.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Faults {
-    Shown,
+/// What the operator is told of the jet faults a flight will have before they happen: all of
+/// them, or (a drill) nothing until each happens.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Briefing {
+    #[default]
+    Full,
     /// A drill: the operator learns of a fault when it happens.
-    Hidden,
+    Drill,
 }
 
 /// `t =   40.000 s  roll- fails off`, or [`HIDDEN_FAULT`] alone for a hidden fault.
-pub fn event_line(event: &Event, faults: Faults) -> String {
-    if faults == Faults::Hidden && event.action.is_jet_fault() {
+pub fn event_line(event: &Event, faults: Briefing) -> String {
+    if faults == Briefing::Drill && event.action.is_jet_fault() {
         return HIDDEN_FAULT.to_string();
     }
     format!("t = {:>8.3} s  {}", seconds(event.at_ns), event.action.describe())
@@ -32,8 +34,8 @@ pub fn event_line(event: &Event, faults: Faults) -> String {
 impl Scenario {
     /// One line per scheduled event (a campaign case's drawn faults included), in time order;
     /// in a drill of a campaign case its drawn faults are one line at the end.
-    pub fn event_lines(&self, faults: Faults) -> Vec<String> {
-        let hidden = faults == Faults::Hidden;
+    pub fn event_lines(&self, faults: Briefing) -> Vec<String> {
+        let hidden = faults == Briefing::Drill;
         let mut lines: Vec<String> = self
             .config
             .events
@@ -103,7 +105,7 @@ mod tests {
 
     #[test]
     fn the_event_list_shows_every_event_outside_a_drill() {
-        let lines = jet_failure().event_lines(Faults::Shown);
+        let lines = jet_failure().event_lines(Briefing::Full);
         assert_eq!(
             lines,
             [
@@ -120,7 +122,7 @@ mod tests {
                    {time_s = 40.0, action = \"fail_off\", jet = \"roll-\"}]";
         let scenario =
             super::super::load("bakry2022", &[super::super::Override::parse(set).unwrap()]).unwrap();
-        let lines = scenario.event_lines(Faults::Hidden);
+        let lines = scenario.event_lines(Briefing::Drill);
         assert_eq!(lines, ["t =    5.000 s  control off", HIDDEN_FAULT]);
         let text = lines.join("\n");
         assert!(!text.contains("roll") && !text.contains("40"), "{text}");
@@ -135,9 +137,9 @@ mod tests {
         // Run 52 of seed 3 draws transverse+ failing off at 48.7 s; run 5 draws no failure.
         let (faulty, clean) = (case(52), case(5));
         assert!(faulty.has_jet_faults() && !clean.has_jet_faults());
-        assert!(faulty.event_lines(Faults::Shown)[0].contains("transverse+ fails off"));
-        assert_eq!(faulty.event_lines(Faults::Hidden), clean.event_lines(Faults::Hidden));
-        assert_eq!(faulty.event_lines(Faults::Hidden), [HIDDEN_DRAWN_FAULTS]);
+        assert!(faulty.event_lines(Briefing::Full)[0].contains("transverse+ fails off"));
+        assert_eq!(faulty.event_lines(Briefing::Drill), clean.event_lines(Briefing::Drill));
+        assert_eq!(faulty.event_lines(Briefing::Drill), [HIDDEN_DRAWN_FAULTS]);
     }
 
     #[test]

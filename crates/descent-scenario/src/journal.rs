@@ -101,62 +101,34 @@ mod wide {
 pub struct JournalLine {
     pub t_ns: i64,
     #[serde(flatten)]
-    pub action: Action,
+    pub action: JournalCommand,
 }
 
 /// A command as the journal spells it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "action", rename_all = "snake_case")]
-pub enum Action {
-    JetFault { jet: String, fault: FaultName },
+pub enum JournalCommand {
+    JetFault { jet: String, fault: JetFault },
     Control { mode: ControlMode },
     Set { key: String, value: toml::Value },
     Fire { jet: String, duration_ns: i64 },
     Mark { note: String },
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum FaultName {
-    Nominal,
-    FailedOff,
-    StuckOn,
-}
-
-impl From<JetFault> for FaultName {
-    fn from(fault: JetFault) -> Self {
-        match fault {
-            JetFault::Nominal => FaultName::Nominal,
-            JetFault::FailedOff => FaultName::FailedOff,
-            JetFault::StuckOn => FaultName::StuckOn,
-        }
-    }
-}
-
-impl From<FaultName> for JetFault {
-    fn from(fault: FaultName) -> Self {
-        match fault {
-            FaultName::Nominal => JetFault::Nominal,
-            FaultName::FailedOff => JetFault::FailedOff,
-            FaultName::StuckOn => JetFault::StuckOn,
-        }
-    }
-}
-
-impl From<&Command> for Action {
+impl From<&Command> for JournalCommand {
     fn from(command: &Command) -> Self {
         match command {
             Command::SetJetFault { jet, fault } => {
-                Action::JetFault { jet: jet.name().into(), fault: (*fault).into() }
+                JournalCommand::JetFault { jet: jet.name().into(), fault: *fault }
             }
-            Command::SetControl(mode) => Action::Control { mode: *mode },
+            Command::SetControl(mode) => JournalCommand::Control { mode: *mode },
             Command::Set { key, value } => {
-                Action::Set { key: key.to_string(), value: crate::doc::parse_value(value.as_str()) }
+                JournalCommand::Set { key: key.to_string(), value: crate::doc::parse_value(value.as_str()) }
             }
             Command::Fire { jet, duration_ns } => {
-                Action::Fire { jet: jet.name().into(), duration_ns: *duration_ns }
+                JournalCommand::Fire { jet: jet.name().into(), duration_ns: *duration_ns }
             }
-            Command::Mark { note } => Action::Mark { note: note.clone() },
+            Command::Mark { note } => JournalCommand::Mark { note: note.clone() },
         }
     }
 }
@@ -179,24 +151,24 @@ pub enum JournalError {
     Scenario(#[from] ScenarioError),
 }
 
-impl Action {
+impl JournalCommand {
     /// The command this line stands for.
     pub fn to_command(&self) -> Result<Command, LineError> {
         let jet =
             |name: &str| JetId::from_name(name).ok_or_else(|| LineError(format!("unknown jet `{name}`")));
         Ok(match self {
-            Action::JetFault { jet: name, fault } => {
-                Command::SetJetFault { jet: jet(name)?, fault: (*fault).into() }
+            JournalCommand::JetFault { jet: name, fault } => {
+                Command::SetJetFault { jet: jet(name)?, fault: *fault }
             }
-            Action::Control { mode } => Command::SetControl(*mode),
-            Action::Set { key, value } => Command::Set {
+            JournalCommand::Control { mode } => Command::SetControl(*mode),
+            JournalCommand::Set { key, value } => Command::Set {
                 key: KeyPath::parse(key).map_err(|e| LineError(e.to_string()))?,
                 value: crate::set_value(value),
             },
-            Action::Fire { jet: name, duration_ns } => {
+            JournalCommand::Fire { jet: name, duration_ns } => {
                 Command::Fire { jet: jet(name)?, duration_ns: *duration_ns }
             }
-            Action::Mark { note } => Command::Mark { note: note.clone() },
+            JournalCommand::Mark { note } => Command::Mark { note: note.clone() },
         })
     }
 }
@@ -227,7 +199,7 @@ impl Journal {
     /// Takes over a simulation's journal entries.
     pub fn record(&mut self, entries: &[JournalEntry]) {
         self.commands =
-            entries.iter().map(|e| JournalLine { t_ns: e.t_ns, action: Action::from(&e.command) }).collect();
+            entries.iter().map(|e| JournalLine { t_ns: e.t_ns, action: JournalCommand::from(&e.command) }).collect();
     }
 
     pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
@@ -343,7 +315,7 @@ mod tests {
         journal.version = JOURNAL_VERSION;
         journal
             .commands
-            .push(JournalLine { t_ns: 0, action: Action::Fire { jet: "roll".into(), duration_ns: 1 } });
+            .push(JournalLine { t_ns: 0, action: JournalCommand::Fire { jet: "roll".into(), duration_ns: 1 } });
         assert!(journal.parsed_commands().unwrap_err().to_string().contains("unknown jet"));
     }
 }

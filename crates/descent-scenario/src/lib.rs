@@ -26,7 +26,7 @@ use std::sync::Arc;
 pub use descent_core::config::{KeyError, KeyPath, Segment};
 pub use doc::key_path_of;
 pub use error::{Location, NotAllowed, Problem, ScenarioError, TableReadError};
-pub use events::{Faults, HIDDEN_DRAWN_FAULTS, HIDDEN_FAULT};
+pub use events::{Briefing, HIDDEN_DRAWN_FAULTS, HIDDEN_FAULT};
 pub use load::{INPUT_LIMIT_BYTES, from_source, load, read_input, resolve_argument};
 
 use descent_core::config::{Config, Reconfigurable, SetValue};

@@ -101,8 +101,9 @@ impl fmt::Display for JetId {
     }
 }
 
-/// The health of a jet.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// The health of a jet (spelled `nominal`, `failed_off`, `stuck_on` in journals).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum JetFault {
     #[default]
     Nominal,

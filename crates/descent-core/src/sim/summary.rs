@@ -11,8 +11,7 @@ use crate::control::{ControlMode, JetId, ThrusterMode};
 use crate::integrate::seconds;
 
 /// Why a run ended (a failed run is `Failed` with an error instead).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum EndReason {
     Parachute,
     Ground,
@@ -24,6 +23,20 @@ pub enum EndReason {
 }
 
 impl EndReason {
+    pub const ALL: [EndReason; 5] =
+        [EndReason::Parachute, EndReason::Ground, EndReason::TimeLimit, EndReason::Quit, EndReason::Interrupted];
+
+    /// The name the JSON and the CSVs use (`time_limit`).
+    pub fn name(self) -> &'static str {
+        match self {
+            EndReason::Parachute => "parachute",
+            EndReason::Ground => "ground",
+            EndReason::TimeLimit => "time_limit",
+            EndReason::Quit => "quit",
+            EndReason::Interrupted => "interrupted",
+        }
+    }
+
     pub fn describe(self) -> &'static str {
         match self {
             EndReason::Parachute => "parachute deploy",
@@ -35,48 +48,36 @@ impl EndReason {
     }
 }
 
-/// How a run stands in its summary: ended with a reason, failed, or still running.
+/// How a run stands in its summary: ended for a reason, failed, or still running. Spelled
+/// as one word in the JSON and the CSVs (`parachute`, `failed`, `running`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[serde(into = "String", try_from = "String")]
 pub enum RunEnd {
-    Parachute,
-    Ground,
-    TimeLimit,
-    Quit,
-    Interrupted,
+    Ended(EndReason),
     Failed,
     Running,
 }
 
 impl RunEnd {
-    /// The name the JSON and the CSVs use (`time_limit`).
+    /// A run that reached the parachute altitude.
+    pub const PARACHUTE: RunEnd = RunEnd::Ended(EndReason::Parachute);
+
     pub fn name(self) -> &'static str {
         match self {
-            RunEnd::Parachute => "parachute",
-            RunEnd::Ground => "ground",
-            RunEnd::TimeLimit => "time_limit",
-            RunEnd::Quit => "quit",
-            RunEnd::Interrupted => "interrupted",
+            RunEnd::Ended(reason) => reason.name(),
             RunEnd::Failed => "failed",
             RunEnd::Running => "running",
         }
     }
-}
 
-impl RunEnd {
-    pub const ALL: [RunEnd; 7] = [
-        RunEnd::Parachute,
-        RunEnd::Ground,
-        RunEnd::TimeLimit,
-        RunEnd::Quit,
-        RunEnd::Interrupted,
-        RunEnd::Failed,
-        RunEnd::Running,
-    ];
+    /// Every way a run can stand.
+    pub fn all() -> impl Iterator<Item = RunEnd> {
+        EndReason::ALL.into_iter().map(RunEnd::Ended).chain([RunEnd::Failed, RunEnd::Running])
+    }
 
     /// The end named `name` (as [`RunEnd::name`] spells it).
     pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|end| end.name() == name)
+        Self::all().find(|end| end.name() == name)
     }
 }
 
@@ -88,13 +89,25 @@ impl std::fmt::Display for RunEnd {
 
 impl From<EndReason> for RunEnd {
     fn from(reason: EndReason) -> Self {
-        match reason {
-            EndReason::Parachute => RunEnd::Parachute,
-            EndReason::Ground => RunEnd::Ground,
-            EndReason::TimeLimit => RunEnd::TimeLimit,
-            EndReason::Quit => RunEnd::Quit,
-            EndReason::Interrupted => RunEnd::Interrupted,
-        }
+        RunEnd::Ended(reason)
+    }
+}
+
+impl From<RunEnd> for String {
+    fn from(end: RunEnd) -> String {
+        end.name().to_string()
+    }
+}
+
+/// A name that is no way for a run to end.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown end reason `{0}`")]
+pub struct UnknownEnd(pub String);
+
+impl TryFrom<String> for RunEnd {
+    type Error = UnknownEnd;
+    fn try_from(name: String) -> Result<Self, UnknownEnd> {
+        RunEnd::from_name(&name).ok_or(UnknownEnd(name))
     }
 }
 
@@ -296,10 +309,10 @@ fn warnings_of(s: &Summary, at_parachute: bool) -> Vec<String> {
         }
     }
     match s.end_reason {
-        RunEnd::TimeLimit => {
+        RunEnd::Ended(EndReason::TimeLimit) => {
             warnings.push(format!("time limit reached at H = {:.0} m before the parachute", s.end_altitude_m))
         }
-        RunEnd::Ground => warnings.push("the run reached the ground".to_string()),
+        RunEnd::Ended(EndReason::Ground) => warnings.push("the run reached the ground".to_string()),
         _ => {}
     }
     if let Some(t) = s.k_alpha_bound_exceeded_at_s {

@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use super::Summary;
+use super::{EndReason, Summary};
 
 /// What the averaged prediction and the phase-rate check say under a law without gains.
 pub const NO_GAINS: &str = "n/a (law has no gains)";
@@ -15,11 +15,11 @@ fn time(t: Option<f64>) -> String {
 fn no_deploy(end: super::RunEnd) -> &'static str {
     use super::RunEnd;
     match end {
-        RunEnd::Parachute => "it did",
-        RunEnd::Ground => "the ground was reached first",
-        RunEnd::TimeLimit => "the time limit came first",
-        RunEnd::Quit => "the operator quit",
-        RunEnd::Interrupted => "the run was interrupted",
+        RunEnd::PARACHUTE => "it did",
+        RunEnd::Ended(EndReason::Ground) => "the ground was reached first",
+        RunEnd::Ended(EndReason::TimeLimit) => "the time limit came first",
+        RunEnd::Ended(EndReason::Quit) => "the operator quit",
+        RunEnd::Ended(EndReason::Interrupted) => "the run was interrupted",
         RunEnd::Failed => "the run failed",
         RunEnd::Running => "the run is still going",
     }
@@ -106,7 +106,7 @@ impl fmt::Display for Summary {
         )?;
         let verdict = match (s.criteria_met, s.end_reason) {
             (true, _) => "MET".to_string(),
-            (false, super::RunEnd::Parachute) => "NOT MET".to_string(),
+            (false, super::RunEnd::PARACHUTE) => "NOT MET".to_string(),
             // The values may all be within their limits: what failed is the deploy itself.
             (false, end) => format!("NOT MET (no parachute deploy: {})", no_deploy(end)),
         };

@@ -44,7 +44,7 @@ fn first_below(memory: &MemoryRecorder, threshold: f64, value: impl Fn(&Sample) 
 fn paper_claim_ideal_law_brings_alpha_and_omega_below_001_within_80_s() {
     let (sim, _) = fly(scenario(ideal));
     let summary = sim.summary();
-    assert_eq!(summary.end_reason, crate::sim::RunEnd::Parachute);
+    assert_eq!(summary.end_reason, crate::sim::RunEnd::PARACHUTE);
     let alpha = summary.alpha_first_below_s.expect("alpha converges");
     let omega = summary.omega_x_first_below_s.expect("omega_x converges");
     assert!(alpha < 80.0, "alpha first below 0.01 at {alpha} s");
@@ -140,7 +140,7 @@ fn the_parachute_crossing_is_located_within_a_millimetre() {
     for (name, config) in [("fixed 1 ms", scenario(|_| {})), ("variable", scenario(variable)), ("fixed 10 ms", scenario(coarse))] {
         let (sim, _) = fly(config);
         let summary = sim.summary();
-        assert_eq!(summary.end_reason, crate::sim::RunEnd::Parachute, "{name}");
+        assert_eq!(summary.end_reason, crate::sim::RunEnd::PARACHUTE, "{name}");
         assert!((summary.end_altitude_m - 10_000.0).abs() <= 1e-3, "{name}: {}", summary.end_altitude_m);
     }
 }
@@ -274,7 +274,7 @@ fn a_diverging_run_fails_with_a_clear_error() {
 fn the_deadband_law_flies_the_paper_case_with_nothing_else_set() {
     let (sim, memory) = fly(scenario(|c| c.control.mode = ControlMode::Law(LawKind::Deadband)));
     let summary = sim.summary();
-    assert_eq!(summary.end_reason, crate::sim::RunEnd::Parachute);
+    assert_eq!(summary.end_reason, crate::sim::RunEnd::PARACHUTE);
     assert_eq!(summary.control, ControlMode::Law(crate::control::LawKind::Deadband));
     assert!(summary.pulses.values().sum::<u64>() > 10, "{:?}", summary.pulses);
     // No linear gains: no averaged prediction, no phase-rate check.
