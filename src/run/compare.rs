@@ -9,9 +9,8 @@ use serde::Serialize;
 
 use descent_core::integrate::{Method, Tolerance, ticks};
 use descent_scenario::Scenario;
-use crate::session::{Failure, Outcome, print};
-use descent_core::sim::{Status, Summary};
-use crate::session::Sim;
+use crate::session::{Failure, Flight, Interrupt, Outcome, print};
+use descent_core::sim::Summary;
 
 /// Fixed steps tried (s).
 pub const FIXED_STEPS_S: [f64; 6] = [0.01, 0.005, 0.002, 0.001, 0.0005, 0.0002];
@@ -62,14 +61,14 @@ fn with_integrator(base: &Scenario, method: Method, step_s: f64, tolerance: Opti
     s
 }
 
+/// One flight through the flight driver, with no output: only its end counts.
 fn fly(scenario: Scenario) -> (Summary, Option<String>) {
-    let mut sim = Sim::new(scenario);
-    sim.run(&mut ());
-    let error = match sim.status() {
-        Status::Failed(e) => Some(e.to_string()),
-        _ => None,
-    };
-    (sim.summary(), error)
+    let mut flight = Flight::new(scenario, (), Vec::new());
+    // No journal is replayed, so advancing cannot fail.
+    let _no_journal = flight.run_to_end(&Interrupt::never());
+    let summary = flight.finish().summary;
+    let error = summary.error.clone();
+    (summary, error)
 }
 
 pub fn measure(base: &Scenario) -> Report {
