@@ -69,6 +69,8 @@ pub enum Action {
     Quit,
     /// Ctrl-C: stops at once, as a signal does.
     Interrupt,
+    /// A key that acts elsewhere but not here: the key line says why.
+    Refuse(&'static str),
 }
 
 /// What the loop must do for an action.
@@ -170,27 +172,6 @@ fn set(key: &str, value: toml::Value) -> Option<Effect> {
     KeyPath::parse(key).ok().map(|key| Effect::Sim(Command::Set { key, value: set_value(&value) }))
 }
 
-/// Whether `action` would change the flight (refused while a journal is replayed, so a
-/// replay stays the journal's flight until the operator takes over).
-fn changes_the_flight(action: &Action) -> bool {
-    matches!(
-        action,
-        Action::ToggleMethod
-            | Action::Finer
-            | Action::Coarser
-            | Action::CycleControl
-            | Action::Digit(_)
-            | Action::FailJet
-            | Action::StickJet
-            | Action::RestoreJet
-            | Action::WeightUp
-            | Action::WeightDown
-            | Action::Rewind
-            | Action::OpenMark
-            | Action::OpenSet
-    )
-}
-
 impl App {
     /// Shows `text` on the key line for a while.
     pub fn say(&mut self, text: impl Into<String>) {
@@ -235,11 +216,6 @@ impl App {
             Action::Digit(_) | Action::Rewind => self.count,
             _ => self.count.take(),
         };
-        if self.replaying && changes_the_flight(&action) {
-            self.count = None;
-            self.say(TAKE_OVER_FIRST);
-            return None;
-        }
         self.update_flying(action, sim, count)
     }
 
@@ -336,6 +312,11 @@ impl App {
                 self.confirm_quit = true;
                 None
             }
+            Action::Refuse(why) => {
+                self.count = None;
+                self.say(why);
+                None
+            }
             Action::Interrupt
             | Action::PromptEdit(_)
             | Action::PromptComplete
@@ -368,6 +349,10 @@ impl App {
             self.count = None;
             let duration_ns = ticks(f64::from(self.pulse_ms) * 1e-3);
             return Some(Effect::Sim(Command::Fire { jet, duration_ns }));
+        }
+        if count.is_none() && digit == 0 {
+            self.say("a count starts with 1-9, e.g. 3b: back 30 s");
+            return None;
         }
         let next = count.unwrap_or(0).saturating_mul(10).saturating_add(digit).min(999);
         self.count = Some(next).filter(|&n| n > 0);
@@ -459,9 +444,7 @@ mod tests {
     use descent_core::control::JetFault;
     use descent_core::config::SetValue;
 
-    fn sim() -> Sim {
-        Sim::new(descent_scenario::load("bakry2022", &[]).unwrap())
-    }
+    use crate::tui::tests::sim;
 
     #[test]
     fn space_pauses_and_resumes_and_step_needs_a_pause() {
@@ -633,20 +616,24 @@ mod tests {
 
     #[test]
     fn a_replay_refuses_flight_commands_until_t_but_keeps_the_view_keys() {
+        use crate::tui::keys::action_for;
+        use ratatui::crossterm::event::{KeyCode, KeyEvent};
         let (mut app, sim) = (App { replaying: true, ..App::default() }, sim());
-        for action in
-            [Action::FailJet, Action::OpenSet, Action::CycleControl, Action::Rewind, Action::WeightUp]
-        {
-            assert_eq!(app.update(action.clone(), &sim), None, "{action:?}");
+        let mut press = |app: &mut App, c: char| {
+            let action = action_for(KeyEvent::from(KeyCode::Char(c)), app, false).expect("a key of the table");
+            app.update(action, &sim)
+        };
+        for key in ['x', ':', 'c', 'b', '}'] {
+            assert_eq!(press(&mut app, key), None, "{key}");
             assert_eq!(app.status.as_deref(), Some(TAKE_OVER_FIRST));
             assert_eq!(app.prompt, None);
         }
-        assert_eq!(app.update(Action::Faster, &sim), Some(Effect::Faster));
-        assert_eq!(app.update(Action::TogglePause, &sim), Some(Effect::Pause));
-        app.update(Action::ZoomOut, &sim);
+        assert_eq!(press(&mut app, '+'), Some(Effect::Faster));
+        assert_eq!(press(&mut app, ' '), Some(Effect::Pause));
+        press(&mut app, 'Z');
         assert_eq!(app.window, Window::Last(120));
-        assert_eq!(app.update(Action::TakeOver, &sim), Some(Effect::TakeOver));
-        assert!(matches!(app.update(Action::FailJet, &sim), Some(Effect::Sim(_))));
+        assert_eq!(press(&mut app, 't'), Some(Effect::TakeOver));
+        assert!(matches!(press(&mut app, 'x'), Some(Effect::Sim(_))));
     }
 
     #[test]

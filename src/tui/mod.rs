@@ -6,7 +6,7 @@
 
 pub mod app;
 pub mod history;
-pub mod input;
+pub mod keys;
 pub mod pacer;
 pub mod prompt;
 mod terminal;
@@ -14,7 +14,7 @@ pub mod view;
 mod write_scenario;
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -333,7 +333,8 @@ impl Console {
             let Some(event) = self.input.next(Duration::from_secs_f64(remaining)) else { return Ok(()) };
             match event {
                 Event::Key(key) => {
-                    if let Some(action) = input::action_for(key, &self.app) {
+                    let ended = !self.current.flight.sim().is_running();
+                    if let Some(action) = keys::action_for(key, &self.app, ended) {
                         self.act(action);
                     }
                     if self.app.quitting {

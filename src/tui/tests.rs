@@ -12,6 +12,11 @@ use descent_core::integrate::ticks;
 use descent_scenario::{Override, load};
 use crate::session::Sim;
 
+/// The paper's case at entry, for the console's pure tests.
+pub fn sim() -> Sim {
+    Sim::new(load("bakry2022", &[]).unwrap())
+}
+
 fn flown_to(seconds: f64, sets: &[&str]) -> (Sim, History) {
     let overrides: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
     let mut sim = Sim::new(load("bakry2022", &overrides).unwrap());
@@ -122,7 +127,9 @@ fn screen_text(terminal: &Terminal<TestBackend>) -> Vec<String> {
 fn a_replay_waiting_for_t_at_120x40() {
     let (sim, flight) = flown_to(40.0, &[]);
     let mut app = App { replaying: true, window: Window::Last(30), ..App::default() };
-    app.update(Action::FailJet, &sim);
+    let x = ratatui::crossterm::event::KeyEvent::from(ratatui::crossterm::event::KeyCode::Char('x'));
+    let refused = super::keys::action_for(x, &app, false).expect("x is a key");
+    app.update(refused, &sim);
     insta::assert_snapshot!(render(120, 40, &app, &sim, &flight, COLOR).backend());
 }
 
@@ -170,7 +177,7 @@ fn the_help_fits_24_rows_whole() {
     let (sim, flight) = flown_to(1.0, &[]);
     let app = App { help: true, ..App::default() };
     let text = screen_text(&render(80, 24, &app, &sim, &flight, COLOR)).concat();
-    for (keys, what) in super::input::KEYS {
-        assert!(text.contains(what), "{keys} is cut off the help");
+    for row in super::keys::KEY_TABLE {
+        assert!(text.contains(row.help), "{} is cut off the help", row.keys);
     }
 }

@@ -11,7 +11,7 @@ use ratatui::widgets::{Axis, Block, Chart, Clear, Dataset, GraphType, LegendPosi
 
 use super::app::{App, Window};
 use super::history::{History, Point, TickKind};
-use super::input::KEYS;
+use super::keys::KEY_TABLE;
 use super::pacer::PaceReading;
 use super::prompt::{Prompt, PromptKind};
 use descent_core::control::{JetFault, JetId, ThrusterMode};
@@ -770,13 +770,13 @@ fn centered(area: Rect, width: u16, height: u16) -> Rect {
 }
 
 fn draw_help(frame: &mut Frame, s: &Screen) {
-    let area = centered(frame.area(), 78, KEYS.len() as u16 + 2);
-    let lines: Vec<Line> = KEYS
+    let area = centered(frame.area(), 78, KEY_TABLE.len() as u16 + 2);
+    let lines: Vec<Line> = KEY_TABLE
         .iter()
-        .map(|(keys, what)| {
+        .map(|row| {
             Line::from(vec![
-                Span::styled(format!(" {keys:<11}"), Style::default().add_modifier(Modifier::BOLD)),
-                Span::raw(*what),
+                Span::styled(format!(" {:<11}", row.keys), Style::default().add_modifier(Modifier::BOLD)),
+                Span::raw(row.help),
             ])
         })
         .collect();
