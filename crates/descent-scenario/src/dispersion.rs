@@ -11,7 +11,7 @@ use rand_distr::{Distribution, Normal};
 
 use super::doc;
 use descent_core::config::KeyPath;
-use super::{Override, Scenario, ScenarioError};
+use super::{CampaignCase, Override, Scenario, ScenarioError};
 use descent_core::config::{Event, EventAction};
 use descent_core::analysis::normal;
 use descent_core::control::JetId;
@@ -53,18 +53,6 @@ pub struct Draw {
     pub seed: u64,
     pub values: Vec<(String, f64)>,
     pub failures: Vec<(JetId, descent_core::control::JetFault, f64)>,
-}
-
-/// Which run of which campaign a scenario is. Its drawn values and jet faults follow from
-/// these and the base scenario only: they are not in the scenario's text, and its faults are
-/// not among its overrides, so whatever must fly the case again draws it again.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct CampaignCase {
-    /// The campaign's master seed.
-    pub seed: u64,
-    pub run_index: u64,
-    /// How many of the scenario's overrides are the base's own (the draw's come after).
-    pub base_overrides: usize,
 }
 
 /// SplitMix64: a well-mixed 64-bit function, used to derive run seeds.

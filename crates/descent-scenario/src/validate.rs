@@ -17,6 +17,49 @@ use descent_core::integrate::{IntegratorConfig, StepControl, Tolerance, ticks};
 use descent_core::model::atmosphere::GLENN_CEILING_M;
 use descent_core::model::{Aero, Atmosphere, AtmosphereTable, Model, Planet, State, Vehicle};
 
+/// Building and changing a scenario: every way goes through the same checks.
+impl Scenario {
+    /// Builds a scenario from its text, applying `overrides`; `read_table` returns the text
+    /// of an atmosphere table named relative to the scenario.
+    pub fn from_source(
+        source: Source,
+        overrides: &[Override],
+        read_table: &dyn Fn(&str) -> Result<String, TableReadError>,
+    ) -> Result<Self, ScenarioError> {
+        build(Arc::new(source), overrides.to_vec(), TableSource::Read(read_table), true)
+    }
+
+    /// The same scenario with one more value set, as a `set` event or the operator does
+    /// during a run. Entry state, atmosphere, events and metadata are frozen.
+    pub fn with_value(&self, key: &KeyPath, value: toml::Value) -> Result<Self, ScenarioError> {
+        if let Some(section) = key.section().filter(|s| super::scenario::FROZEN_SECTIONS.contains(s)) {
+            return Err(ScenarioError::Invalid {
+                origin: self.source.label(),
+                problems: vec![Problem {
+                    key: key.to_string(),
+                    location: Location::Unknown,
+                    message: format!("`{section}.*` cannot be changed during a run"),
+                }],
+            });
+        }
+        rebuild(self, Override { path: key.clone(), text: format!("{key}={value}"), value })
+    }
+
+    /// The same scenario with more values set (a campaign's dispersed values). Unlike
+    /// [`Scenario::with_value`] any section may change; the atmosphere table is not re-read.
+    pub fn with_overrides(&self, extra: &[Override]) -> Result<Self, ScenarioError> {
+        let mut overrides = self.overrides.clone();
+        overrides.extend_from_slice(extra);
+        build(
+            self.source.clone(),
+            overrides,
+            TableSource::Loaded(self.table.clone()),
+            false,
+        )
+    }
+
+}
+
 /// How the atmosphere table is obtained.
 pub(super) enum TableSource<'a> {
     /// Read and parse it (first load).

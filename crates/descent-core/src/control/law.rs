@@ -4,7 +4,7 @@
 
 use std::collections::BTreeMap;
 
-use super::Torque;
+use super::torque::Torque;
 use crate::model::{Environment, Model, State};
 
 /// The paper's signals u_ω and u_α (the ε is applied by the mapping to torque).

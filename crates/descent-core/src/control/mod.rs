@@ -6,12 +6,14 @@
 pub mod jets;
 pub mod law;
 pub mod pulse;
+mod torque;
 
 pub use bellman::{BellmanLaw, Weights};
 pub use deadband::DeadbandLaw;
 pub use jets::{Channel, Jet, JetBank, JetFault, JetId, Polarity};
 pub use law::{ControlLaw, Demand, Gains, LawSpec, LawValues, Parameter, Plant, Signals};
 pub use pulse::{PulseChannel, PulsePlan};
+pub use torque::Torque;
 
 use crate::model::{ControlRates, Environment, State, Vehicle};
 
@@ -68,30 +70,6 @@ impl Thrusters {
 /// Below this precession frequency the transverse channel has no authority: the mapping
 /// ε·u_α = −M_y1/(2·I·ω) is singular (docs/model.md section 7).
 pub const MIN_TRANSVERSE_AUTHORITY_RAD_S: f64 = 1e-9;
-
-/// Torque about each channel's axis (N·m): M_x1 (roll) and M_y1 (transverse, in the plane
-/// of α). Positive values are what the `+` jets give.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Torque {
-    pub roll_n_m: f64,
-    pub transverse_n_m: f64,
-}
-
-impl Torque {
-    pub fn get(&self, channel: Channel) -> f64 {
-        match channel {
-            Channel::Roll => self.roll_n_m,
-            Channel::Transverse => self.transverse_n_m,
-        }
-    }
-
-    pub fn set(&mut self, channel: Channel, value: f64) {
-        match channel {
-            Channel::Roll => self.roll_n_m = value,
-            Channel::Transverse => self.transverse_n_m = value,
-        }
-    }
-}
 
 /// The torques that realise the signals u: M_x = I_x·ε·u_ω, M_y = −2·I·ω·ε·u_α.
 #[inline]

@@ -4,6 +4,8 @@
 
 mod any;
 mod command;
+mod end;
+mod memory;
 mod observer;
 pub mod replay;
 pub mod stats;
@@ -11,10 +13,12 @@ mod summary;
 mod summary_text;
 
 pub use command::{Command, CommandError};
-pub use observer::{Firing, JetEdge, Level, LogEntry, MemoryRecorder, Observer, Sample};
+pub use memory::MemoryRecorder;
+pub use observer::{Firing, JetEdge, Level, LogEntry, Observer, Sample};
 pub use any::AnySim;
 pub use replay::{Expected, ReplayError, Replayer};
-pub use summary::{Criterion, EndReason, RunEnd, Summary};
+pub use end::{EndReason, RunEnd};
+pub use summary::{Criterion, Summary};
 pub use summary_text::NO_GAINS;
 
 use crate::control::pulse::JetAvailability;
@@ -291,11 +295,6 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             let error = SimError::Output { time_s: self.time_s(), message };
             self.finish(Status::Failed(error), observer);
         }
-    }
-
-    /// The summary of docs/model.md section 10, for the run so far.
-    pub fn summary(&self) -> Summary {
-        Summary::of(self)
     }
 
     // ----- sequencing -----
@@ -867,7 +866,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         }
         let summary = self.summary();
         let verdict = if summary.criteria_met { "criteria met" } else { "criteria not met" };
-        let details: Vec<String> = summary.criteria.iter().map(Criterion::describe).collect();
+        let details: Vec<String> = summary.criteria.iter().map(|c| c.describe()).collect();
         let level = if summary.criteria_met { Level::Info } else { Level::Warning };
         self.log(observer, level, format!("{verdict}: {}", details.join(", ")));
         self.emit_sample(observer);
