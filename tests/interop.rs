@@ -7,7 +7,7 @@
 //!
 //! They need that reader, so they are ignored by `cargo test` (which reports them as
 //! ignored, never as passed); run them with
-//! `DESCENT_PYTHON="$(.ci/setup-python | tail -n 1)" cargo test --locked --test interop -- --ignored`
+//! `DESCENT_PYTHON="$(.ci/setup-python | tail -n 1)" cargo test --release --locked --test interop -- --ignored`
 //! (CI does). The Python is `$DESCENT_PYTHON`, else `.venv/bin/python`; without either they fail.
 #![cfg(feature = "rerun")]
 
