@@ -12,6 +12,8 @@
 //! cargo bench --bench recording        (best of 3 wall-clock runs each; takes about a minute)
 //! cargo bench --bench recording -- rewind     (the rewinds only)
 
+#[cfg(feature = "rerun")]
+use descent_record::rerun_sdk as rerun;
 use std::time::Instant;
 
 use descent_record::Recorder;

@@ -5,6 +5,8 @@
 //! files: do that only for a deliberate change of numbers, and say so in the commit.
 #![cfg(feature = "rerun")]
 
+#[cfg(feature = "rerun")]
+use descent_record::rerun_sdk as rerun;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

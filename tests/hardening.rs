@@ -3,6 +3,8 @@
 //! dispersions and option values. Each case checks the exit code and the message.
 #![cfg(feature = "rerun")]
 
+#[cfg(feature = "rerun")]
+use descent_record::rerun_sdk as rerun;
 use std::path::{Path, PathBuf};
 use std::process::{Command as Process, Stdio};
 use std::time::{Duration, Instant};

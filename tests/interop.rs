@@ -260,7 +260,7 @@ fn rewound_flight(dir: &Path, apart: bool) -> Vec<u8> {
     flight.advance_to(ticks(50.0), &never).unwrap();
     let summary = flight.finish().summary;
 
-    let csv = descent_record::CsvRecorder::create(&dir.join("run.csv"), scenario.attitude.model).unwrap();
+    let csv = descent_record::CsvRecorder::create(&dir.join("run.csv"), scenario.config.attitude.model).unwrap();
     let mut straight = Flight::new(scenario, (), vec![Box::new(csv) as Box<dyn Recorder>]);
     straight.advance_to(ticks(25.0), &never).unwrap();
     straight.apply(Command::SetControl(ControlMode::Off)).unwrap();

@@ -5,6 +5,8 @@
 //! final flight, the abandoned branch is kept under `/rewind/<n>`.
 #![cfg(feature = "rerun")]
 
+#[cfg(feature = "rerun")]
+use descent_record::rerun_sdk as rerun;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -17,7 +19,7 @@ use descent_record::rerun::{
 use descent_record::{MemoryRecorder, Recorder};
 use descent_scenario::{KeyPath, Override, load};
 use descent::session::Sim;
-use descent_core::sim::{Command, EndReason, Summary};
+use descent_core::sim::{Command, Summary};
 use rerun::blueprint::components::{QueryExpression, TimeRange, ViewClass, VisibleTimeRange};
 use rerun::external::re_log_encoding::DecoderApp;
 use rerun::external::re_sdk_types::blueprint::archetypes::{
@@ -307,7 +309,7 @@ fn every_operator_command_is_in_the_event_log_at_its_time() {
         RerunTarget { path: Some(path.clone()), connect_url: None, exclusive: false, rewindable: true };
     let mut recorder = RerunRecorder::start(&scenario, &target).unwrap();
     let mut sim = Sim::new(scenario);
-    let set = Command::Set { key: KeyPath::parse("control.a_alpha").unwrap(), value: 8.0.into() };
+    let set = Command::Set { key: KeyPath::parse("control.a_alpha").unwrap(), value: descent_core::config::SetValue::new("8.0") };
     let commands = [
         (1.0, Command::SetJetFault { jet: JetId::RollMinus, fault: JetFault::FailedOff }),
         (2.0, Command::SetControl(ControlMode::Manual)),

@@ -176,7 +176,7 @@ fn open_recording(
         // Each candidate is created only if it does not exist: the first free one wins.
         let folder = Path::new(RECORDINGS_FOLDER);
         let mut result = Err(RerunError::Exists { path: folder.to_path_buf() });
-        for path in default_candidates(&scenario.name, folder, "rrd") {
+        for path in default_candidates(&scenario.config.name, folder, "rrd") {
             let target = RerunTarget {
                 path: Some(path.clone()),
                 connect_url: connect_url.clone(),
@@ -209,7 +209,7 @@ fn spawn_viewer(quiet: bool) -> Result<String, Failure> {
     if let Some(warning) = executable.version_warning() {
         super::say(&format!("warning: {warning}"));
     }
-    let started = viewer::start(&executable, rerun::DEFAULT_SERVER_PORT).map_err(Failure::setup)?;
+    let started = viewer::start(&executable, viewer::DEFAULT_PORT).map_err(Failure::setup)?;
     match started.pid {
         _ if quiet => {}
         Some(pid) => super::say(&format!(

@@ -619,7 +619,7 @@ mod tests {
         use crate::tui::keys::action_for;
         use ratatui::crossterm::event::{KeyCode, KeyEvent};
         let (mut app, sim) = (App { replaying: true, ..App::default() }, sim());
-        let mut press = |app: &mut App, c: char| {
+        let press = |app: &mut App, c: char| {
             let action = action_for(KeyEvent::from(KeyCode::Char(c)), app, false).expect("a key of the table");
             app.update(action, &sim)
         };

@@ -33,6 +33,9 @@ pub mod track;
 #[cfg(feature = "rerun")]
 pub mod viewer;
 
+/// The Rerun SDK this crate writes with, for what reads its recordings back (the tests).
+#[cfg(feature = "rerun")]
+pub use ::rerun as rerun_sdk;
 pub use self::csv::CsvRecorder;
 pub use memory::MemoryRecorder;
 pub use table::CsvTable;

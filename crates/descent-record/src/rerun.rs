@@ -83,7 +83,7 @@ impl RerunRecorder {
         if let Some(value) = disabled_by_env() {
             return Err(RerunError::Disabled(value));
         }
-        let identity = Identity::new(format!("descent {}", scenario.name));
+        let identity = Identity::new(format!("descent {}", scenario.config.name));
         let outputs = open_outputs(target, &identity)?;
         let shape = Shape::new(scenario);
         for output in &outputs {
@@ -196,7 +196,7 @@ impl RerunRecorder {
     /// driver then stops the flight).
     fn rewrite(&mut self, number: usize, note: &Line) {
         self.identity =
-            self.identity.next(format!("descent {} (after rewind {number})", self.shape.scenario.name));
+            self.identity.next(format!("descent {} (after rewind {number})", self.shape.scenario.config.name));
         let mut replaced = Vec::new();
         for old in std::mem::take(&mut self.outputs) {
             match self.replacement(&old.place, number) {
@@ -449,7 +449,7 @@ mod tests {
         let target = RerunTarget { path: Some(path.clone()), rewindable: true, ..RerunTarget::default() };
         let mut recorder = RerunRecorder::start(&scenario, &target).unwrap();
         recorder.keep_at_most_rows = 50;
-        let mut sim = descent_core::sim::Sim::new(scenario);
+        let mut sim = descent_core::sim::AnySim::new(scenario);
         sim.advance_to(descent_core::integrate::ticks(8.0), &mut recorder);
         assert!(!recorder.keeping, "80 samples are over the bound of 50 rows");
         recorder.rewind(1, sim.t_ns(), descent_core::integrate::ticks(5.0));

@@ -43,11 +43,11 @@ impl Shape {
     pub fn new(scenario: &Scenario) -> Self {
         Self {
             scenario: scenario.clone(),
-            series: fields::series_for(scenario.attitude.model)
+            series: fields::series_for(scenario.config.attitude.model)
                 .map(|(path, label, read)| Series { path, label, read })
                 .collect(),
             limits: statics::limit_series(scenario),
-            plume_length_m: JetId::ALL.map(|jet| plume_length_m(scenario.thrusters.thrust_n(jet))),
+            plume_length_m: JetId::ALL.map(|jet| plume_length_m(scenario.config.thrusters.thrust_n(jet))),
         }
     }
 

@@ -21,7 +21,7 @@ const LIMIT_WIDTH: f32 = 1.0;
 /// is flagged as leaving the model's branch), so it gets one line; ω_x is a signed rate, so
 /// its magnitude criterion gets two, at ±.
 pub fn limit_series(scenario: &Scenario) -> [LimitSeries; 2] {
-    let criteria = &scenario.criteria;
+    let criteria = &scenario.config.criteria;
     [
         LimitSeries {
             path: super::entities::ALPHA_LIMIT,
@@ -52,7 +52,7 @@ pub fn log_world(
         rec.log_static(limit.path, &lines)?;
     }
     rec.log_static("/world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
-    let cone = cone_mesh(scenario.model.vehicle.base_radius_m, scenario.model.vehicle.length_m);
+    let cone = cone_mesh(scenario.config.model.vehicle.base_radius_m, scenario.config.model.vehicle.length_m);
     rec.log_static(
         "/world/capsule/body",
         &rerun::Mesh3D::new(cone.positions)
@@ -111,7 +111,7 @@ pub fn log_summary(rec: &RecordingStream, summary: &Summary) -> rerun::Recording
 fn scenario_markdown(scenario: &Scenario) -> String {
     let mut text = format!(
         "# Scenario `{}`\n\n{}\n\nFrom {}.\n",
-        scenario.name,
+        scenario.config.name,
         scenario.description,
         scenario.source.label()
     );

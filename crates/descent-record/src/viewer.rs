@@ -91,6 +91,9 @@ pub struct Viewer {
     pub pid: Option<u32>,
 }
 
+/// The port the Rerun viewer listens on unless told otherwise.
+pub const DEFAULT_PORT: u16 = rerun::DEFAULT_SERVER_PORT;
+
 /// Starts `executable` listening on `port` of this machine and waits until it does; a
 /// viewer (or anything) already listening there is used as it is, as the SDK's own spawn does.
 pub fn start(executable: &Executable, port: u16) -> Result<Viewer, ViewerError> {
