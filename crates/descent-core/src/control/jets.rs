@@ -149,10 +149,12 @@ impl Jet {
     }
 }
 
-/// The four jets, indexed by [`JetId::index`].
+/// The four jets, indexed by [`JetId::index`]: the one place their faults are kept.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct JetBank {
-    pub jets: [Jet; 4],
+    jets: [Jet; 4],
+    /// One bit per jet that is not nominal (the common case, none, costs one test).
+    faulty: u8,
 }
 
 impl JetBank {
@@ -164,10 +166,22 @@ impl JetBank {
         &mut self.jets[id.index()]
     }
 
-    /// Which jets are firing, by index.
+    /// Which jets are firing: one bit per jet, by index.
     #[inline]
-    pub fn on_mask(&self) -> [bool; 4] {
-        std::array::from_fn(|i| self.jets[i].is_on())
+    pub fn on_mask(&self) -> u8 {
+        (0..4).fold(0, |mask, i| mask | u8::from(self.jets[i].is_on()) << i)
+    }
+
+    /// Whether every jet is nominal.
+    #[inline(always)]
+    pub fn all_nominal(&self) -> bool {
+        self.faulty == 0
+    }
+
+    /// The fault of a jet.
+    #[inline]
+    pub fn fault(&self, id: JetId) -> JetFault {
+        self.jets[id.index()].fault
     }
 
     /// Ends the commanded pulses whose end tick has come.
@@ -211,6 +225,8 @@ impl JetBank {
             jet.pulse_end_ns = None;
         }
         jet.fault = fault;
+        let bit = 1 << id.index();
+        self.faulty = if fault == JetFault::Nominal { self.faulty & !bit } else { self.faulty | bit };
     }
 
     /// Adds a step of `duration_ns` to the on-time and impulse of the jets firing, with

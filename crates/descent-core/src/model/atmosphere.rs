@@ -98,12 +98,21 @@ impl TableError {
 #[derive(Clone, Debug, PartialEq)]
 pub struct AtmosphereTable {
     altitudes_m: Vec<f64>,
-    ln_density: Vec<f64>,
-    /// d(ln ρ)/dH on each segment, precomputed so a lookup costs one multiply-add and one exp.
-    ln_density_slope: Vec<f64>,
+    /// Each segment's start with what a density lookup needs there, side by side (one bounds
+    /// check, one cache line).
+    segments: Vec<Segment>,
     temperatures_k: Option<Vec<f64>>,
     /// Set (to 1/spacing) when the altitudes are evenly spaced, so a lookup needs no search.
     inverse_uniform_spacing_per_m: Option<f64>,
+}
+
+/// One segment of the table: ln ρ at its lower altitude and d(ln ρ)/dH over it, so a lookup
+/// costs one multiply-add and one exp.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Segment {
+    altitude_m: f64,
+    ln_density: f64,
+    ln_density_slope: f64,
 }
 
 impl AtmosphereTable {
@@ -146,18 +155,17 @@ impl AtmosphereTable {
 
     fn from_columns(altitudes_m: Vec<f64>, densities: &[f64], temperatures_k: Option<Vec<f64>>) -> Self {
         let ln_density: Vec<f64> = densities.iter().map(|d| d.ln()).collect();
-        let ln_density_slope = altitudes_m
+        let segments = altitudes_m
             .windows(2)
             .zip(ln_density.windows(2))
-            .map(|(h, l)| (l[1] - l[0]) / (h[1] - h[0]))
+            .map(|(h, l)| Segment { altitude_m: h[0], ln_density: l[0], ln_density_slope: (l[1] - l[0]) / (h[1] - h[0]) })
             .collect();
         let first_spacing = altitudes_m[1] - altitudes_m[0];
         let uniform =
             altitudes_m.windows(2).all(|h| ((h[1] - h[0]) - first_spacing).abs() <= 1e-9 * first_spacing);
         Self {
             altitudes_m,
-            ln_density,
-            ln_density_slope,
+            segments,
             temperatures_k,
             inverse_uniform_spacing_per_m: uniform.then_some(1.0 / first_spacing),
         }
@@ -176,12 +184,12 @@ impl AtmosphereTable {
     /// Index of the segment holding `altitude_m`, clamped to the end segments.
     #[inline(always)]
     fn segment(&self, altitude_m: f64) -> usize {
-        let last_segment = self.altitudes_m.len() - 2;
+        let last_segment = self.segments.len() - 1;
         match self.inverse_uniform_spacing_per_m {
             Some(inverse_spacing) => {
                 // `as usize` truncates, which is floor for the non-negative offsets inside
                 // the table, and saturates: below the table and NaN go to segment 0.
-                let index = (altitude_m - self.altitudes_m[0]) * inverse_spacing;
+                let index = (altitude_m - self.segments[0].altitude_m) * inverse_spacing;
                 (index as usize).min(last_segment)
             }
             None => {
@@ -192,8 +200,8 @@ impl AtmosphereTable {
 
     #[inline(always)]
     pub fn density_kg_m3(&self, altitude_m: f64) -> f64 {
-        let i = self.segment(altitude_m);
-        (self.ln_density[i] + self.ln_density_slope[i] * (altitude_m - self.altitudes_m[i])).exp()
+        let s = self.segments[self.segment(altitude_m)];
+        (s.ln_density + s.ln_density_slope * (altitude_m - s.altitude_m)).exp()
     }
 
     /// Temperature (K), linear between rows; tables without that column give

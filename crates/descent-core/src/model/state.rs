@@ -60,4 +60,18 @@ impl crate::integrate::OdeState for State {
     fn components(&self) -> impl Iterator<Item = f64> {
         self.to_array().into_iter()
     }
+
+    /// x − x is +0 for every finite x and NaN for ±∞ and NaN, so the sum is 0 exactly when
+    /// every component is finite: no branch per component.
+    #[inline]
+    fn is_finite(&self) -> bool {
+        let zero = |x: f64| x - x;
+        zero(self.velocity_m_s)
+            + zero(self.flight_path_rad)
+            + zero(self.altitude_m)
+            + zero(self.roll_rate_rad_s)
+            + zero(self.alpha_rad)
+            + zero(self.phase_rad)
+            == 0.0
+    }
 }

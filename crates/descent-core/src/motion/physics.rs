@@ -17,9 +17,9 @@ pub struct Physics {
     pub mode: ControlMode,
     /// Pulse mode: the torque of the jets now firing.
     pub jet_torque: Torque,
-    /// Ideal mode: health of each jet, so a failed jet removes that sign of control and a
-    /// stuck one adds its full torque.
-    pub faults: [JetFault; 4],
+    /// The jets: their health (ideal mode: a failed jet removes that sign of control and a
+    /// stuck one adds its full torque), pulses and tallies.
+    pub jets: JetBank,
     /// 1/l_arm per channel (roll, transverse): ideal-mode torque to equivalent thrust.
     pub inverse_arms_per_m: [f64; 2],
     /// F·l_arm per channel (roll, transverse): one jet's torque.
@@ -45,7 +45,7 @@ impl Physics {
             law: kind.build(&control.law_values),
             mode,
             jet_torque: Torque::default(),
-            faults: [JetFault::Nominal; 4],
+            jets: JetBank::default(),
             inverse_arms_per_m: [
                 1.0 / thrusters.roll.arm_m,
                 1.0 / thrusters.transverse.arm_m,
@@ -124,7 +124,7 @@ impl Physics {
             ThrusterMode::Ideal => {
                 let demand = self.law_in_command().map(|law| law.demand(x, env, &self.plant()));
                 let commanded = self.torque_of_demand(demand, env);
-                if let (Some(Demand::Signals(u)), true) = (demand, self.faults == [JetFault::Nominal; 4]) {
+                if let (Some(Demand::Signals(u)), true) = (demand, self.jets.all_nominal()) {
                     // The paper's idealisation: ε·u applied as it is (the same as mapping the
                     // demanded torque back through `rates_for`, without the round trip).
                     let epsilon = self.model.epsilon;
@@ -163,12 +163,12 @@ impl Physics {
         for channel in Channel::ALL {
             let wanted = demand.get(channel);
             let polarity = if wanted >= 0.0 { Polarity::Plus } else { Polarity::Minus };
-            let mut value = match self.faults[channel.jet(polarity).index()] {
+            let mut value = match self.jets.fault(channel.jet(polarity)) {
                 JetFault::Nominal => wanted,
                 JetFault::FailedOff | JetFault::StuckOn => 0.0,
             };
             for p in [Polarity::Plus, Polarity::Minus] {
-                if self.faults[channel.jet(p).index()] == JetFault::StuckOn {
+                if self.jets.fault(channel.jet(p)) == JetFault::StuckOn {
                     value += p.sign() * self.thrusters.pair(channel).authority_n_m();
                 }
             }
@@ -177,8 +177,9 @@ impl Physics {
         torque
     }
 
-    /// Pulse mode: the torque of the jets `bank` has firing.
-    pub fn torque_of(&self, bank: &JetBank) -> Torque {
+    /// Pulse mode: the torque of the jets now firing.
+    pub fn torque_of_jets(&self) -> Torque {
+        let bank = &self.jets;
         let mut torque = Torque::default();
         for jet in JetId::ALL {
             if bank.get(jet).is_on() {

@@ -101,7 +101,6 @@ pub struct Sim<M: AttitudeModel, S: Reconfigurable> {
     /// Environment and rates at `xm` with the control now in force: f(x) for the next step.
     env: Environment,
     rates: M::State,
-    jets: JetBank,
     pulse: [PulseChannel; 2],
     /// The law's last demand (pulse mode: sampled at the period start).
     commanded: Torque,
@@ -116,7 +115,7 @@ pub struct Sim<M: AttitudeModel, S: Reconfigurable> {
     /// None once a law without gains has commanded.
     averaged_decay_per_s: Option<[f64; 2]>,
     /// The jets' on/off state last reported as edges.
-    reported_on: [bool; 4],
+    reported_on: u8,
     next_period_ns: i64,
     next_event: usize,
     next_boundary_ns: i64,
@@ -157,14 +156,13 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             x,
             env,
             rates: M::State::default(),
-            jets: JetBank::default(),
             pulse: [PulseChannel::default(); 2],
             commanded: Torque::default(),
             applied: Torque::default(),
             atmosphere_range_m: config.model.atmosphere.valid_range_m(),
             decay_rate_limit_rad_s,
             averaged_decay_per_s,
-            reported_on: [false; 4],
+            reported_on: 0,
             next_period_ns: 0,
             next_event: 0,
             next_boundary_ns: 0,
@@ -210,7 +208,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         self.status == Status::Running
     }
     pub fn jets(&self) -> &JetBank {
-        &self.jets
+        &self.physics.jets
     }
     pub fn pulse_channels(&self) -> &[PulseChannel; 2] {
         &self.pulse
@@ -399,12 +397,12 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
     }
 
     /// Jet tallies and the averaged prediction over a step from `x`.
-    #[inline]
+    #[inline(always)]
     fn account_step(&mut self, duration_ns: i64, duration_s: f64) {
         match self.physics.thrusters.mode {
             ThrusterMode::Pulse => {
                 let thrusters = self.physics.thrusters;
-                self.jets.accumulate(duration_ns, |jet| thrusters.thrust_n(jet));
+                self.physics.jets.accumulate(duration_ns, |jet| thrusters.thrust_n(jet));
             }
             ThrusterMode::Ideal => self.account_ideal_step(duration_ns, duration_s),
         }
@@ -418,7 +416,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
 
     /// Ideal mode: the continuous law's torque at the step start, as jet on-time and
     /// equivalent thrust impulse (|M|/l_arm · h).
-    #[inline]
+    #[inline(always)]
     fn account_ideal_step(&mut self, duration_ns: i64, duration_s: f64) {
         let [roll_inverse_arm, transverse_inverse_arm] = self.physics.inverse_arms_per_m;
         let channels = [
@@ -434,7 +432,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             if torque_n_m == 0.0 {
                 continue;
             }
-            let jet = self.jets.get_mut(if torque_n_m > 0.0 { plus } else { minus });
+            let jet = self.physics.jets.get_mut(if torque_n_m > 0.0 { plus } else { minus });
             jet.on_ns += duration_ns;
             jet.impulse_n_s += torque_n_m.abs() * inverse_arm_per_m * duration_s;
         }
@@ -463,7 +461,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
     /// end, scheduled events, the environment refreshed if an event applied, then the law is
     /// sampled, then jets start.
     fn process_instant<O: Observer + ?Sized>(&mut self, observer: &mut O) {
-        self.jets.expire_pulses(self.t_ns);
+        self.physics.jets.expire_pulses(self.t_ns);
         // Decided before the events: a `set` of `control.period_s` moves the next period start
         // past now, but the sample due now is still taken (with the new period).
         let period_due = self.t_ns >= self.next_period_ns;
@@ -496,22 +494,28 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
 
     /// After an instant's changes: jet edges, the torque now acting, f(x), next boundary.
     fn settle_instant<O: Observer + ?Sized>(&mut self, observer: &mut O) {
-        self.physics.jet_torque = self.physics.torque_of(&self.jets);
+        self.physics.jet_torque = self.physics.torque_of_jets();
         self.refresh_rates();
         self.emit_edges(observer);
         self.next_boundary_ns = self.compute_next_boundary();
     }
 
     /// Reports the jets whose on/off state changed since the last report.
+    #[inline(always)]
     fn emit_edges<O: Observer + ?Sized>(&mut self, observer: &mut O) {
         let now = self.on_mask();
-        if now == self.reported_on {
-            return;
+        if now != self.reported_on {
+            self.report_edges(now, observer);
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn report_edges<O: Observer + ?Sized>(&mut self, now: u8, observer: &mut O) {
         for jet in JetId::ALL {
-            let i = jet.index();
-            if now[i] != self.reported_on[i] {
-                observer.jet_edge(&JetEdge { t_ns: self.t_ns, jet, on: now[i] });
+            let bit = 1 << jet.index();
+            if now & bit != self.reported_on & bit {
+                observer.jet_edge(&JetEdge { t_ns: self.t_ns, jet, on: now & bit != 0 });
             }
         }
         self.reported_on = now;
@@ -522,7 +526,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         if self.physics.thrusters.mode == ThrusterMode::Pulse {
             next = next.min(self.next_period_ns);
         }
-        if let Some(edge) = self.jets.next_edge_ns() {
+        if let Some(edge) = self.physics.jets.next_edge_ns() {
             next = next.min(edge);
         }
         if let Some(event) = self.scenario.config().events.get(self.next_event) {
@@ -543,7 +547,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             self.motion.gate_transverse(&self.xm, &self.env, self.commanded.transverse_n_m);
         let thrusters = self.physics.thrusters;
         for channel in Channel::ALL {
-            let jets = &self.jets;
+            let jets = &self.physics.jets;
             let availability = |polarity: Polarity| match jets.get(channel.jet(polarity)).fault {
                 JetFault::Nominal => JetAvailability::Available,
                 JetFault::FailedOff => JetAvailability::Failed,
@@ -558,7 +562,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             );
             if let Some(plan) = plan {
                 let jet = channel.jet(plan.polarity);
-                if self.jets.start_pulse(jet, self.t_ns, plan.on_ns) {
+                if self.physics.jets.start_pulse(jet, self.t_ns, plan.on_ns) {
                     let thrust_n = thrusters.thrust_n(jet);
                     observer.firing(&Firing {
                         t_ns: self.t_ns,
@@ -600,9 +604,8 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
     ) -> Result<(), CommandError> {
         match command {
             Command::SetJetFault { jet, fault } => {
-                let was_on = self.jets.get(*jet).is_on();
-                self.jets.set_fault(*jet, *fault);
-                self.physics.faults[jet.index()] = *fault;
+                let was_on = self.physics.jets.get(*jet).is_on();
+                self.physics.jets.set_fault(*jet, *fault);
                 if *fault == JetFault::StuckOn && !was_on {
                     let thrust_n = self.physics.thrusters.thrust_n(*jet);
                     observer.firing(&Firing { t_ns: self.t_ns, jet: *jet, duration_ns: None, thrust_n });
@@ -634,7 +637,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
                 if *duration_ns < 1 {
                     return Err(CommandError::EmptyPulse);
                 }
-                if self.jets.start_pulse(*jet, self.t_ns, *duration_ns) {
+                if self.physics.jets.start_pulse(*jet, self.t_ns, *duration_ns) {
                     let thrust_n = self.physics.thrusters.thrust_n(*jet);
                     observer.firing(&Firing {
                         t_ns: self.t_ns,
@@ -646,7 +649,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
                     self.log(
                         observer,
                         Level::Warning,
-                        format!("jet {jet} is {} and did not fire", self.jets.get(*jet).fault.name()),
+                        format!("jet {jet} is {} and did not fire", self.physics.jets.get(*jet).fault.name()),
                     );
                 }
             }
@@ -667,10 +670,9 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             }
             self.pulse.iter_mut().for_each(PulseChannel::reset_remainder);
         }
-        let faults = self.physics.faults;
         let fresh = Physics::new(&updated.model, &updated.thrusters, &updated.control, mode);
         let previous = std::mem::replace(&mut self.physics, fresh);
-        self.physics.faults = faults;
+        self.physics.jets = previous.jets;
         self.physics.jet_torque = previous.jet_torque;
         self.physics.law.inherit(&previous.law);
         self.motion = M::new(&updated.model, &updated.attitude);
@@ -686,13 +688,18 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         self.scenario = scenario;
     }
 
-    fn on_mask(&self) -> [bool; 4] {
+    /// The jets firing now, one bit per jet in [`JetId`] order.
+    #[inline(always)]
+    fn on_mask(&self) -> u8 {
         match self.physics.thrusters.mode {
-            ThrusterMode::Pulse => self.jets.on_mask(),
+            ThrusterMode::Pulse => self.physics.jets.on_mask(),
             ThrusterMode::Ideal => {
-                // The jets the continuous law is using, in JetId order.
+                // The jets the continuous law is using.
                 let Torque { roll_n_m: roll, transverse_n_m: transverse } = self.applied;
-                [roll > 0.0, roll < 0.0, transverse > 0.0, transverse < 0.0]
+                u8::from(roll > 0.0)
+                    | u8::from(roll < 0.0) << 1
+                    | u8::from(transverse > 0.0) << 2
+                    | u8::from(transverse < 0.0) << 3
             }
         }
     }
@@ -811,7 +818,10 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             phase_rate_rad_s: self.physics.model.phase_rate_rad_s(&self.x),
             alpha_avg_rad: self.averaged.map(|a| a.alpha_rad),
             omega_x_avg_rad_s: self.averaged.map(|a| a.omega_x_rad_s),
-            jets_on: self.on_mask(),
+            jets_on: {
+                let mask = self.on_mask();
+                std::array::from_fn(|i| mask & (1 << i) != 0)
+            },
             commanded: self.commanded,
             applied,
             propellant_kg: self.propellant_kg(),
@@ -842,7 +852,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
 
     /// Propellant used by one jet (kg): its impulse over Isp·g_E.
     pub fn propellant_kg_of(&self, jet: JetId) -> f64 {
-        self.jets.get(jet).impulse_n_s / (self.physics.thrusters.isp_s * STANDARD_GRAVITY_M_S2)
+        self.physics.jets.get(jet).impulse_n_s / (self.physics.thrusters.isp_s * STANDARD_GRAVITY_M_S2)
     }
 
     pub fn propellant_kg(&self) -> f64 {
