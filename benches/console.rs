@@ -8,11 +8,11 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use descent_scenario::load;
 use descent::session::Sim;
 use descent::tui::app::{App, Window};
 use descent::tui::history::History;
 use descent::tui::view::{self, Pace, Screen, Theme};
+use descent_scenario::load;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 

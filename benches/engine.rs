@@ -10,8 +10,8 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use descent_scenario::{Override, Scenario, load};
 use descent::session::Sim;
+use descent_scenario::{Override, Scenario, load};
 
 #[path = "support/tight_loop.rs"]
 mod tight_loop;

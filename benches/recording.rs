@@ -12,14 +12,12 @@
 //! cargo bench --bench recording        (best of 3 wall-clock runs each; takes about a minute)
 //! cargo bench --bench recording -- rewind     (the rewinds only)
 
-#[cfg(feature = "rerun")]
-use descent_record::rerun_sdk as rerun;
 use std::time::Instant;
 
+use descent::session::Sim;
 use descent_record::Recorder;
 use descent_record::rerun::{RerunRecorder, RerunTarget};
 use descent_scenario::{Override, Scenario, load};
-use descent::session::Sim;
 
 fn scenario(sets: &[&str]) -> Scenario {
     let overrides: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();

@@ -5,8 +5,8 @@
 
 use std::time::Instant;
 
-use descent_scenario::{Origin, Source, from_source};
 use descent::session::Sim;
+use descent_scenario::{Origin, Source, from_source};
 
 fn scenario_text(events: usize) -> String {
     let mut text = include_str!("../scenarios/bakry2022.toml").to_string();

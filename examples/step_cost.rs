@@ -4,8 +4,8 @@
 
 use std::time::Instant;
 
-use descent_scenario::{Override, load};
 use descent::session::Sim;
+use descent_scenario::{Override, load};
 
 fn main() {
     let mut sets = vec!["thrusters.mode=ideal".to_string()];

@@ -710,8 +710,8 @@ fn a_drill_needs_faults_to_hide() {
 
 #[test]
 fn a_campaign_cases_journal_replays_bit_for_bit_headless_and_in_run() {
-    use descent_core::control::{ControlMode, JetId};
     use descent::session::{Flight, Interrupt, campaign_case};
+    use descent_core::control::{ControlMode, JetId};
     use descent_core::sim::Command as SimCommand;
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("case.journal.toml");

@@ -122,7 +122,9 @@ fn read_crate(src: &Path) -> BTreeMap<ModulePath, Module> {
             let path = entry.expect("a folder entry").path();
             if path.is_dir() {
                 stack.push(path);
-            } else if path.extension().is_some_and(|e| e == "rs") && path.file_name() != Some("main.rs".as_ref()) {
+            } else if path.extension().is_some_and(|e| e == "rs")
+                && path.file_name() != Some("main.rs".as_ref())
+            {
                 let text = std::fs::read_to_string(&path).expect("a source file");
                 let file = syn::parse_file(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
                 let mut module = Module::default();
@@ -142,7 +144,12 @@ fn read_crate(src: &Path) -> BTreeMap<ModulePath, Module> {
 
 /// The module that holds what `path` names, seen from `from` (None: another crate, std, or
 /// an item of `from` itself).
-fn resolve(modules: &BTreeMap<ModulePath, Module>, from: &ModulePath, path: &[String], depth: usize) -> Option<ModulePath> {
+fn resolve(
+    modules: &BTreeMap<ModulePath, Module>,
+    from: &ModulePath,
+    path: &[String],
+    depth: usize,
+) -> Option<ModulePath> {
     let (first, rest) = path.split_first()?;
     if depth > 16 {
         return None;
@@ -211,7 +218,9 @@ fn dependencies(modules: &BTreeMap<ModulePath, Module>) -> BTreeMap<ModulePath, 
         named.extend(module.paths.iter().filter(|p| starts_inside(module, p)).cloned());
         let targets = edges.entry(at.clone()).or_default();
         for path in named {
-            if let Some(target) = resolve(modules, at, &path, 0).filter(|t| t != at && modules.contains_key(t)) {
+            if let Some(target) =
+                resolve(modules, at, &path, 0).filter(|t| t != at && modules.contains_key(t))
+            {
                 targets.insert(target);
             }
         }
@@ -260,7 +269,11 @@ fn crate_sources() -> Vec<PathBuf> {
 }
 
 fn shown(cycle: &[ModulePath]) -> String {
-    cycle.iter().map(|m| if m.is_empty() { "(root)".to_string() } else { m.join("::") }).collect::<Vec<_>>().join(" -> ")
+    cycle
+        .iter()
+        .map(|m| if m.is_empty() { "(root)".to_string() } else { m.join("::") })
+        .collect::<Vec<_>>()
+        .join(" -> ")
 }
 
 #[test]

@@ -7,9 +7,9 @@
 
 use std::path::Path;
 
-use descent_scenario::{Origin, Source, from_source};
 use descent::session::{Flight, Interrupt};
 use descent_scenario::journal::Journal;
+use descent_scenario::{Origin, Source, from_source};
 use proptest::prelude::*;
 
 const BAKRY: &str = include_str!("../scenarios/bakry2022.toml");

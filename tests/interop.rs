@@ -235,12 +235,12 @@ impl descent_record::Recorder for KeepsBoth {
 /// as `KeepsBoth` leaves it); `run.csv` is the final flight's (a straight flight of its
 /// commands) and the summary JSON the rewound flight's.
 fn rewound_flight(dir: &Path, apart: bool) -> Vec<u8> {
+    use descent::session::{Flight, Interrupt};
     use descent_core::control::ControlMode;
     use descent_core::integrate::ticks;
+    use descent_core::sim::Command;
     use descent_record::Recorder;
     use descent_record::rerun::{RerunRecorder, RerunTarget};
-    use descent::session::{Flight, Interrupt};
-    use descent_core::sim::Command;
     let scenario = descent_scenario::load("bakry2022", &[]).unwrap();
     let target = RerunTarget {
         path: Some(dir.join("run.rrd")),
@@ -260,7 +260,8 @@ fn rewound_flight(dir: &Path, apart: bool) -> Vec<u8> {
     flight.advance_to(ticks(50.0), &never).unwrap();
     let summary = flight.finish().summary;
 
-    let csv = descent_record::CsvRecorder::create(&dir.join("run.csv"), scenario.config.attitude.model).unwrap();
+    let csv =
+        descent_record::CsvRecorder::create(&dir.join("run.csv"), scenario.config.attitude.model).unwrap();
     let mut straight = Flight::new(scenario, (), vec![Box::new(csv) as Box<dyn Recorder>]);
     straight.advance_to(ticks(25.0), &never).unwrap();
     straight.apply(Command::SetControl(ControlMode::Off)).unwrap();

@@ -10,16 +10,16 @@ use descent_record::rerun_sdk as rerun;
 use std::collections::BTreeMap;
 use std::path::Path;
 
+use descent::session::Sim;
 use descent_core::control::{ControlMode, JetFault, JetId};
 use descent_core::integrate::ticks;
+use descent_core::sim::{Command, Summary};
 use descent_record::rerun::{
     ALPHA_LIMIT, MARKS, OMEGA_X_LIMIT, REWIND_ROOT, REWINDS, RerunRecorder, RerunTarget, STEP_TIMELINE,
     TIMELINE, jet_entity,
 };
 use descent_record::{MemoryRecorder, Recorder};
 use descent_scenario::{KeyPath, Override, load};
-use descent::session::Sim;
-use descent_core::sim::{Command, Summary};
 use rerun::blueprint::components::{QueryExpression, TimeRange, ViewClass, VisibleTimeRange};
 use rerun::external::re_log_encoding::DecoderApp;
 use rerun::external::re_sdk_types::blueprint::archetypes::{
@@ -309,7 +309,10 @@ fn every_operator_command_is_in_the_event_log_at_its_time() {
         RerunTarget { path: Some(path.clone()), connect_url: None, exclusive: false, rewindable: true };
     let mut recorder = RerunRecorder::start(&scenario, &target).unwrap();
     let mut sim = Sim::new(scenario);
-    let set = Command::Set { key: KeyPath::parse("control.a_alpha").unwrap(), value: descent_core::config::SetValue::new("8.0") };
+    let set = Command::Set {
+        key: KeyPath::parse("control.a_alpha").unwrap(),
+        value: descent_core::config::SetValue::new("8.0"),
+    };
     let commands = [
         (1.0, Command::SetJetFault { jet: JetId::RollMinus, fault: JetFault::FailedOff }),
         (2.0, Command::SetControl(ControlMode::Manual)),

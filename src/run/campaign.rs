@@ -13,14 +13,14 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 use super::campaign_report::{self, CampaignId, InvalidDraw, Limits, RowOutcome, RunRow};
-use descent_core::control::{JetFault, JetId};
-use descent_record::{CsvTable, Recorder, shortest};
-use descent_scenario::Scenario;
-use descent_scenario::dispersion::{DispersionError, Dispersions, Draw};
 use crate::session::options::CampaignOptions;
 use crate::session::outputs::{RECORDINGS_FOLDER, default_recording_path};
 use crate::session::{Failure, Finished, Flight, Interrupt, Outcome, interrupt, print, say};
+use descent_core::control::{JetFault, JetId};
 use descent_core::sim::{EndReason, RunEnd, Summary};
+use descent_record::{CsvTable, Recorder, shortest};
+use descent_scenario::Scenario;
+use descent_scenario::dispersion::{DispersionError, Dispersions, Draw};
 
 /// One run of a campaign.
 #[derive(Clone, Debug)]
@@ -142,8 +142,10 @@ pub fn run(base: Scenario, campaign: &CampaignOptions) -> Result<Outcome, Failur
                     return None;
                 }
                 let result = run_one(&base, &dispersions, campaign.seed, index);
-                let interrupted =
-                    result.summary.as_ref().is_some_and(|s| s.end_reason == RunEnd::Ended(EndReason::Interrupted));
+                let interrupted = result
+                    .summary
+                    .as_ref()
+                    .is_some_and(|s| s.end_reason == RunEnd::Ended(EndReason::Interrupted));
                 progress.inc(1);
                 (!interrupted).then_some(result)
             })

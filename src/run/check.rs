@@ -6,8 +6,8 @@ use std::fmt::Write;
 use descent_core::analysis;
 use descent_core::control::{ControlMode, LawKind};
 use descent_core::integrate::{StepControl, seconds};
-use descent_scenario::{Briefing, Scenario};
 use descent_core::sim::NO_GAINS;
+use descent_scenario::{Briefing, Scenario};
 
 pub fn describe(s: &Scenario) -> String {
     let mut out = String::new();
@@ -160,7 +160,8 @@ fn describe_rigid_body(out: &mut String, s: &Scenario, omega_rad_s: f64) {
 /// constants and the discrete averaged solution) when it has gains.
 fn describe_law(out: &mut String, s: &Scenario, h: f64) {
     let eps = s.config.model.epsilon;
-    let _ = writeln!(out, "\ncontrol law (docs/model.md sections 6 and 12): {}", s.config.control.mode.name());
+    let _ =
+        writeln!(out, "\ncontrol law (docs/model.md sections 6 and 12): {}", s.config.control.mode.name());
     let kind = s.config.control.mode.law().unwrap_or(LawKind::Bellman);
     if s.config.control.mode == ControlMode::Off {
         let _ = writeln!(out, "  off; a control_on event would put the {} law in command", kind.name());

@@ -7,10 +7,10 @@ use std::fmt::Write;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use descent_core::integrate::{Method, Tolerance, ticks};
-use descent_scenario::Scenario;
 use crate::session::{Failure, Flight, Interrupt, Outcome, print};
+use descent_core::integrate::{Method, Tolerance, ticks};
 use descent_core::sim::Summary;
+use descent_scenario::Scenario;
 
 /// Fixed steps tried (s).
 pub const FIXED_STEPS_S: [f64; 6] = [0.01, 0.005, 0.002, 0.001, 0.0005, 0.0002];
@@ -55,7 +55,11 @@ fn with_integrator(base: &Scenario, method: Method, step_s: f64, tolerance: Opti
     if let Some(t) = tolerance {
         s.config.integrator.tolerance = t;
         s.config.integrator.min_step_ns = s.config.integrator.min_step_ns.min(ticks(1e-6));
-        s.config.integrator.step_ns = s.config.integrator.step_ns.clamp(s.config.integrator.min_step_ns, s.config.integrator.max_step_ns);
+        s.config.integrator.step_ns = s
+            .config
+            .integrator
+            .step_ns
+            .clamp(s.config.integrator.min_step_ns, s.config.integrator.max_step_ns);
     }
     // Outputs are not needed: only the end state.
     s
@@ -76,7 +80,11 @@ pub fn measure(base: &Scenario) -> Report {
         vec![(Method::Rk4, REFERENCE_STEP_S, None), (Method::Rk4, 2.0 * REFERENCE_STEP_S, None)];
     jobs.extend(FIXED_STEPS_S.iter().map(|&h| (Method::Fixed, h, None)));
     jobs.extend(RTOLS.iter().map(|&rtol| {
-        (Method::Variable, base.config.integrator.step_ns as f64 * 1e-9, Some(Tolerance { rtol, atol: rtol * 1e-3 }))
+        (
+            Method::Variable,
+            base.config.integrator.step_ns as f64 * 1e-9,
+            Some(Tolerance { rtol, atol: rtol * 1e-3 }),
+        )
     }));
     let results: Vec<(Summary, Option<String>)> =
         jobs.par_iter().map(|&(m, h, tol)| fly(with_integrator(base, m, h, tol))).collect();

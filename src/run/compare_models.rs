@@ -83,7 +83,9 @@ impl Comparison {
             let (earliest, latest) = (heads.iter().min(), heads.iter().max());
             let (Some(&earliest), Some(&latest)) = (earliest, latest) else { return };
             if earliest != latest {
-                for flight in flights.iter_mut().filter(|f| f.view().samples.front().map(|s| s.0) == Some(earliest)) {
+                for flight in
+                    flights.iter_mut().filter(|f| f.view().samples.front().map(|s| s.0) == Some(earliest))
+                {
                     flight.view_mut().samples.pop_front();
                 }
                 continue;
@@ -148,8 +150,12 @@ fn csv_header() -> Vec<String> {
 fn measure_into(base: &Scenario, csv: Option<CsvTable>) -> (Report, Option<CsvTable>) {
     let mut flights: Vec<Flight<Pending>> =
         MODELS.iter().map(|&m| Flight::new(on_model(base, m), Pending::default(), Vec::new())).collect();
-    let mut comparison =
-        Comparison { max_alpha_difference_rad: 0.0, max_omega_x_difference_rad_s: 0.0, common_samples: 0, csv };
+    let mut comparison = Comparison {
+        max_alpha_difference_rad: 0.0,
+        max_omega_x_difference_rad_s: 0.0,
+        common_samples: 0,
+        csv,
+    };
     let chunk_ns = ticks(LOCKSTEP_S);
     let mut target_ns = 0_i64;
     while flights.iter().any(|f| f.sim().is_running()) {

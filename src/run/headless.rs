@@ -5,12 +5,12 @@
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use descent_core::integrate::ticks;
-use descent_scenario::Scenario;
 use crate::session::options::OutputOptions;
 use crate::session::outputs::{self, RecordByDefault};
 use crate::session::{Failure, Flight, Interrupt, Outcome, print, say};
+use descent_core::integrate::ticks;
 use descent_core::sim::Replayer;
+use descent_scenario::Scenario;
 
 /// Simulated time between two updates of the progress bar.
 const PROGRESS_S: f64 = 0.5;

@@ -8,10 +8,10 @@ use std::path::PathBuf;
 
 use super::campaign::CAMPAIGN_COLUMNS;
 use super::campaign_report::{self, CampaignId, InvalidDraw, Limits, RowOutcome, RunRow};
-use descent_core::control::{JetFault, JetId};
-use descent_scenario::dispersion::Dispersions;
 use crate::session::{Failure, Outcome, load_scenario, print, say};
+use descent_core::control::{JetFault, JetId};
 use descent_core::sim::RunEnd;
+use descent_scenario::dispersion::Dispersions;
 
 /// What `descent summarize` is asked for.
 #[derive(Clone, Debug)]

@@ -6,11 +6,11 @@ use std::fmt::Write as _;
 use anyhow::Context;
 use rayon::prelude::*;
 
-use descent_record::{CsvTable, shortest};
-use descent_scenario::{Override, Scenario};
 use crate::session::options::{Range, SweepOptions};
 use crate::session::{Failure, Interrupt, Outcome, interrupt, print, say};
 use descent_core::sim::{EndReason, RunEnd, Summary};
+use descent_record::{CsvTable, shortest};
+use descent_scenario::{Override, Scenario};
 
 /// A grid point whose flight failed while running.
 #[derive(Debug, thiserror::Error)]

@@ -5,8 +5,8 @@
 use std::fmt;
 
 use super::{Flight, Interrupt};
-use descent_scenario::Scenario;
 use descent_core::sim::Summary;
+use descent_scenario::Scenario;
 
 /// The operator's flight and the law's, side by side.
 #[derive(Clone, Debug, PartialEq)]

@@ -8,13 +8,15 @@
 use std::path::{Path, PathBuf};
 
 use super::interrupt::Interrupt;
+use crate::session::Sim;
 use descent_core::integrate::ticks;
+use descent_core::sim::{
+    Command, CommandError, EndReason, Level, LogEntry, Observer, RunEnd, Status, Summary,
+};
+use descent_core::sim::{Expected, Replayer};
 use descent_record::Recorder;
 use descent_scenario::Scenario;
-use descent_core::sim::{Expected, Replayer};
 use descent_scenario::journal::{Journal, JournalError};
-use descent_core::sim::{Command, CommandError, EndReason, Level, LogEntry, Observer, RunEnd, Status, Summary};
-use crate::session::Sim;
 
 /// Simulated time between two looks at the interrupt.
 const CHUNK_S: f64 = 0.05;
@@ -311,10 +313,10 @@ impl<V: Observer> Flight<V> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use descent_core::config::SetValue;
     use descent_core::control::{ControlMode, JetId};
     use descent_record::MemoryRecorder;
     use descent_scenario::{KeyPath, Override};
-    use descent_core::config::SetValue;
 
     fn scenario() -> Scenario {
         descent_scenario::load("bakry2022", &[Override::parse("end.max_time_s=60").unwrap()]).unwrap()
@@ -334,8 +336,10 @@ mod tests {
         original.apply(Command::Fire { jet: JetId::RollPlus, duration_ns: 80_000_000 }).unwrap();
         original.advance_to(ticks(9.3), &never).unwrap();
         original.apply(Command::SetControl(ControlMode::BELLMAN)).unwrap();
-        let set =
-            Command::Set { key: KeyPath::parse("integrator.method").unwrap(), value: SetValue::new("\"variable\"") };
+        let set = Command::Set {
+            key: KeyPath::parse("integrator.method").unwrap(),
+            value: SetValue::new("\"variable\""),
+        };
         original.apply(set).unwrap();
         original.advance_to(ticks(20.0) + 12_345, &never).unwrap();
         let flown = original.finish();

@@ -5,10 +5,10 @@
 use std::path::Path;
 
 use super::{Failure, say};
-use descent_scenario::dispersion::Dispersions;
-use descent_scenario::{Briefing, Override, Scenario};
 use descent_core::sim::Replayer;
+use descent_scenario::dispersion::Dispersions;
 use descent_scenario::journal::Journal;
+use descent_scenario::{Briefing, Override, Scenario};
 
 /// Loads a scenario argument with its `--set` overrides.
 pub fn load_scenario(argument: &str, set: &[String]) -> Result<Scenario, Failure> {

@@ -3,11 +3,11 @@
 //! Pure: it reads the simulation but never steps it or does I/O.
 
 use super::prompt::{Edit, Prompt, PromptKind};
+use crate::session::Sim;
 use descent_core::control::{ControlMode, JetId, Parameter};
 use descent_core::integrate::{Method, StepControl, ticks};
+use descent_core::sim::Command;
 use descent_scenario::{KeyPath, Override, set_value};
-use descent_core::sim::{Command};
-use crate::session::Sim;
 
 /// How far `b` goes back without a count (s of sim time).
 pub const REWIND_STEP_S: f64 = 10.0;
@@ -336,7 +336,8 @@ impl App {
                 set("integrator.rtol", toml::Value::Float(rtol))
             }
             StepControl::Grid => {
-                let step = descent_core::integrate::seconds(integrator.step_ns) * if finer { 0.5 } else { 2.0 };
+                let step =
+                    descent_core::integrate::seconds(integrator.step_ns) * if finer { 0.5 } else { 2.0 };
                 set("integrator.step_s", toml::Value::Float(step))
             }
         }
@@ -440,9 +441,9 @@ impl App {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use descent_core::config::SetValue;
     use descent_core::control::ControlMode;
     use descent_core::control::JetFault;
-    use descent_core::config::SetValue;
 
     use crate::tui::tests::sim;
 
@@ -620,7 +621,8 @@ mod tests {
         use ratatui::crossterm::event::{KeyCode, KeyEvent};
         let (mut app, sim) = (App { replaying: true, ..App::default() }, sim());
         let press = |app: &mut App, c: char| {
-            let action = action_for(KeyEvent::from(KeyCode::Char(c)), app, false).expect("a key of the table");
+            let action =
+                action_for(KeyEvent::from(KeyCode::Char(c)), app, false).expect("a key of the table");
             app.update(action, &sim)
         };
         for key in ['x', ':', 'c', 'b', '}'] {
@@ -682,7 +684,10 @@ mod tests {
     fn the_tolerance_moves_on_the_decade_grid() {
         let (mut app, mut sim) = (App::default(), sim());
         sim.apply(
-            Command::Set { key: KeyPath::parse("integrator.method").unwrap(), value: SetValue::new("\"variable\"") },
+            Command::Set {
+                key: KeyPath::parse("integrator.method").unwrap(),
+                value: SetValue::new("\"variable\""),
+            },
             &mut (),
         )
         .unwrap();
@@ -690,7 +695,10 @@ mod tests {
             let Some(Effect::Sim(command)) = app.update(Action::Finer, &sim) else { panic!("a set") };
             assert_eq!(
                 command,
-                Command::Set { key: KeyPath::parse("integrator.rtol").unwrap(), value: set_value(&expected.into()) }
+                Command::Set {
+                    key: KeyPath::parse("integrator.rtol").unwrap(),
+                    value: set_value(&expected.into())
+                }
             );
             sim.apply(command, &mut ()).unwrap();
         }

@@ -90,7 +90,9 @@ impl Key {
     /// The key of a press (Shift is in the character itself).
     pub fn of(event: &KeyEvent) -> Key {
         match event.code {
-            KeyCode::Char(c) if event.modifiers.contains(KeyModifiers::CONTROL) => Key::Ctrl(c.to_ascii_lowercase()),
+            KeyCode::Char(c) if event.modifiers.contains(KeyModifiers::CONTROL) => {
+                Key::Ctrl(c.to_ascii_lowercase())
+            }
             KeyCode::Char(c) => Key::Char(c),
             code => Key::Code(code),
         }
@@ -320,7 +322,9 @@ pub fn action_for(event: KeyEvent, app: &App, ended: bool) -> Option<Action> {
     }
     match context.fallback(key) {
         Some(action) => Some(action),
-        None => refusal.or(context.refusal()).map(Action::Refuse),
+        // Where the whole context refuses (a replay, the end of the flight) it says so;
+        // elsewhere the key says why it does not act here.
+        None => context.refusal().or(refusal).map(Action::Refuse),
     }
 }
 
@@ -427,7 +431,11 @@ mod tests {
                 let listed = bindings().any(|b| b.key == key);
                 let action = action_for(press(key), &app, ended);
                 if !listed {
-                    assert_eq!(action, context.fallback(key), "{key:?} in {context:?} is handled but not listed");
+                    assert_eq!(
+                        action,
+                        context.fallback(key),
+                        "{key:?} in {context:?} is handled but not listed"
+                    );
                 }
             }
         }
@@ -442,6 +450,7 @@ mod tests {
         assert_eq!(step, Some(Action::Refuse("single step works while paused (Space)")));
         let (app, ended) = app_in(Context::Outcome);
         assert_eq!(action_for(press(Key::Char('f')), &app, ended), Some(Action::Refuse(FLIGHT_ENDED)));
+        assert_eq!(action_for(press(Key::Char('t')), &app, ended), Some(Action::Refuse(FLIGHT_ENDED)));
     }
 
     #[test]
@@ -460,7 +469,10 @@ mod tests {
     #[test]
     fn a_prompt_takes_the_keys_as_text_and_the_quit_question_cancels_on_any_other_key() {
         let (app, ended) = app_in(Context::Prompt);
-        assert_eq!(action_for(press(Key::Char('q')), &app, ended), Some(Action::PromptEdit(Edit::Insert('q'))));
+        assert_eq!(
+            action_for(press(Key::Char('q')), &app, ended),
+            Some(Action::PromptEdit(Edit::Insert('q')))
+        );
         assert_eq!(action_for(press(Key::Code(KeyCode::Tab)), &app, ended), Some(Action::PromptComplete));
         assert_eq!(action_for(press(Key::Ctrl('c')), &app, ended), Some(Action::Interrupt));
         let (app, ended) = app_in(Context::QuitQuestion);

@@ -22,13 +22,13 @@ use std::time::{Duration, Instant};
 use ratatui::DefaultTerminal;
 use ratatui::crossterm::event::Event;
 
-use descent_scenario::{Briefing, Scenario};
 use crate::session::options::{ConsoleOptions, OutputOptions};
 use crate::session::outputs::{self, RecordByDefault};
 use crate::session::{Debrief, Failure, Flight, Interrupt, Outcome, interrupt, journal_scenario, print, say};
+use app::{Action, App, Effect};
 use descent_core::sim::Level;
 use descent_core::sim::{Expected, Replayer};
-use app::{Action, App, Effect};
+use descent_scenario::{Briefing, Scenario};
 use history::{History, Tick, TickKind};
 use pacer::{PaceMeter, Pacer};
 use view::{Pace, Screen, Theme};
@@ -121,7 +121,8 @@ impl ConsoleFlight {
         options: ConsoleOptions,
     ) -> Result<Self, Failure> {
         let faults = options.briefing;
-        let shown = if options.briefing == Briefing::Drill { scenario.drill_view() } else { scenario.clone() };
+        let shown =
+            if options.briefing == Briefing::Drill { scenario.drill_view() } else { scenario.clone() };
         // A console flight can be rewound: its recording keeps what it logged.
         let mut output = output.clone();
         output.recording.rewindable = true;
@@ -129,8 +130,10 @@ impl ConsoleFlight {
         let outputs = outputs::open(&shown, output, RecordByDefault::Yes)?;
         let journal_path = match &outputs.recording_path {
             Some(path) => path.with_extension("journal.toml"),
-            None => outputs::default_recording_path(&scenario.config.name, Path::new(outputs::RECORDINGS_FOLDER))
-                .with_extension("journal.toml"),
+            None => {
+                outputs::default_recording_path(&scenario.config.name, Path::new(outputs::RECORDINGS_FOLDER))
+                    .with_extension("journal.toml")
+            }
         };
         if let Some(folder) = journal_path.parent().filter(|p| !p.as_os_str().is_empty()) {
             std::fs::create_dir_all(folder)
@@ -422,15 +425,19 @@ impl Console {
             .view()
             .ticks
             .iter()
-            .filter(|tick| tick.kind == TickKind::Rewind && tick.time_s <= descent_core::integrate::seconds(to_ns))
+            .filter(|tick| {
+                tick.kind == TickKind::Rewind && tick.time_s <= descent_core::integrate::seconds(to_ns)
+            })
             .cloned()
             .collect();
         let started = Instant::now();
         match self.current.flight.rewind(to_ns, fresh_history(&self.current.opening)) {
             Ok(rewound) => {
                 let took_ms = started.elapsed().as_secs_f64() * 1e3;
-                let (from_s, to_s) =
-                    (descent_core::integrate::seconds(rewound.from_ns), descent_core::integrate::seconds(rewound.to_ns));
+                let (from_s, to_s) = (
+                    descent_core::integrate::seconds(rewound.from_ns),
+                    descent_core::integrate::seconds(rewound.to_ns),
+                );
                 let view = self.current.flight.view_mut();
                 for tick in earlier {
                     view.ticks.push(tick);

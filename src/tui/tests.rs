@@ -8,9 +8,9 @@ use ratatui::style::Color;
 use super::app::{Action, App, Effect, Window};
 use super::history::History;
 use super::view::{self, Pace, Screen, Theme};
+use crate::session::Sim;
 use descent_core::integrate::ticks;
 use descent_scenario::{Override, load};
-use crate::session::Sim;
 
 /// The paper's case at entry, for the console's pure tests.
 pub fn sim() -> Sim {

@@ -14,10 +14,10 @@ use super::history::{History, Point, TickKind};
 use super::keys::KEY_TABLE;
 use super::pacer::PaceReading;
 use super::prompt::{Prompt, PromptKind};
+use crate::session::Sim;
 use descent_core::control::{JetFault, JetId, ThrusterMode};
 use descent_core::integrate::{StepControl, seconds};
 use descent_core::sim::{EndReason, Level, Status};
-use crate::session::Sim;
 
 /// Colours, or none at all when NO_COLOR is set.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

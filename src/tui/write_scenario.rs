@@ -3,9 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
-use descent_scenario::{Scenario, ScenarioError};
-use crate::session::outputs;
 use crate::session::Sim;
+use crate::session::outputs;
+use descent_scenario::{Scenario, ScenarioError};
 
 /// Why the scenario could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -32,8 +32,8 @@ pub fn write_scenario(sim: &Sim) -> Result<PathBuf, WriteError> {
     let scenario = sim.scenario();
     let folder = Path::new(outputs::RECORDINGS_FOLDER);
     std::fs::create_dir_all(folder).map_err(|e| WriteError::io(folder, e))?;
-    let path =
-        outputs::default_recording_path(&format!("{}-edited", scenario.config.name), folder).with_extension("toml");
+    let path = outputs::default_recording_path(&format!("{}-edited", scenario.config.name), folder)
+        .with_extension("toml");
     let mut doc = scenario.document();
     pin_table(&mut doc, scenario, folder)?;
     // The law as it stands: off is a scenario value; manual control exists only here.

@@ -173,7 +173,6 @@ impl EventAction {
     }
 }
 
-
 /// A checked scenario as the engine flies it: every value in range, times in nanosecond
 /// ticks.
 #[derive(Clone, Debug, PartialEq)]

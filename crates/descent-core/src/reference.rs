@@ -7,7 +7,9 @@ use std::sync::{Arc, OnceLock};
 
 use crate::config::{Config, Criteria, EndConfig, Event, EventAction};
 use crate::control::law::Fallback;
-use crate::control::{ControlConfig, ControlMode, JetId, JetPair, LawKind, LawValues, ThrusterMode, Thrusters};
+use crate::control::{
+    ControlConfig, ControlMode, JetId, JetPair, LawKind, LawValues, ThrusterMode, Thrusters,
+};
 use crate::integrate::{IntegratorConfig, Method, Tolerance, ticks};
 use crate::model::atmosphere::{AtmosphereTable, TableRow};
 use crate::model::{Aero, Atmosphere, Model, Planet, State, Vehicle};
@@ -91,7 +93,12 @@ pub fn bakry2022() -> Config {
         deploy_mach_max: None,
         deploy_dynamic_pressure_max_pa: None,
     };
-    let bellman = [("control.a_alpha", 4.0), ("control.b_alpha", 0.0001), ("control.a_omega", 5.0), ("control.b_omega", 0.0001)];
+    let bellman = [
+        ("control.a_alpha", 4.0),
+        ("control.b_alpha", 0.0001),
+        ("control.a_omega", 5.0),
+        ("control.b_omega", 0.0001),
+    ];
     Config {
         name: "bakry2022".into(),
         model: Model::new(planet, vehicle, aero, Atmosphere::Table(mars_gram_table()), 0.0004),
@@ -138,7 +145,13 @@ pub fn blunt() -> Config {
     let aero = Aero { cx1: 1.6, mz1: -0.1, mz10: -0.1, dy: 0.005, dz: 0.005, ..base.model.aero };
     Config {
         name: "bakry2022-blunt".into(),
-        model: Model::new(base.model.planet, base.model.vehicle, aero, base.model.atmosphere.clone(), base.model.epsilon),
+        model: Model::new(
+            base.model.planet,
+            base.model.vehicle,
+            aero,
+            base.model.atmosphere.clone(),
+            base.model.epsilon,
+        ),
         thrusters: Thrusters { transverse: JetPair { thrust_n: 20.0, arm_m: 1.0 }, ..base.thrusters },
         end: EndConfig { parachute_altitude_m: 7000.0, ..base.end },
         criteria: Criteria {
@@ -155,7 +168,12 @@ pub fn blunt() -> Config {
 pub fn averaging() -> Config {
     let base = blunt();
     let criteria = Criteria { omega_x_max_rad_s: 3.0, ..base.criteria };
-    let bellman = [("control.a_alpha", 4.0), ("control.b_alpha", 0.0001), ("control.a_omega", 0.0001), ("control.b_omega", 0.0001)];
+    let bellman = [
+        ("control.a_alpha", 4.0),
+        ("control.b_alpha", 0.0001),
+        ("control.a_omega", 0.0001),
+        ("control.b_omega", 0.0001),
+    ];
     Config {
         name: "bakry2022-averaging".into(),
         entry: State { roll_rate_rad_s: 2.0, ..base.entry },

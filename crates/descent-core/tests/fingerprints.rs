@@ -26,6 +26,9 @@ fn series(samples: &[Sample], read: impl Fn(&Sample) -> f64) -> u64 {
     fnv1a(&bytes)
 }
 
+/// A quantity of a sample, by name.
+type Quantity = fn(&Sample) -> f64;
+
 fn fingerprint(config: Config) -> String {
     let mut sim = AnySim::new(config);
     let mut memory = MemoryRecorder::default();
@@ -35,20 +38,20 @@ fn fingerprint(config: Config) -> String {
     let summary = serde_json::to_string_pretty(&sim.summary()).expect("a summary serialises");
     let _ = writeln!(out, "{summary}");
     let _ = writeln!(out, "samples {}", s.len());
-    let quantities: [(&str, &dyn Fn(&Sample) -> f64); 13] = [
-        ("t_ns", &|x| x.t_ns as f64),
-        ("velocity_m_s", &|x| x.state.velocity_m_s),
-        ("flight_path_rad", &|x| x.state.flight_path_rad),
-        ("altitude_m", &|x| x.state.altitude_m),
-        ("roll_rate_rad_s", &|x| x.state.roll_rate_rad_s),
-        ("alpha_rad", &|x| x.state.alpha_rad),
-        ("phase_rad", &|x| x.state.phase_rad),
-        ("dynamic_pressure_pa", &|x| x.env.dynamic_pressure_pa),
-        ("k_alpha", &|x| x.env.k_alpha),
-        ("alpha_avg_rad", &|x| x.alpha_avg_rad.unwrap_or(f64::NAN)),
-        ("commanded_transverse_n_m", &|x| x.commanded.transverse_n_m),
-        ("applied_roll_n_m", &|x| x.applied.roll_n_m),
-        ("propellant_kg", &|x| x.propellant_kg),
+    let quantities: [(&str, Quantity); 13] = [
+        ("t_ns", |x| x.t_ns as f64),
+        ("velocity_m_s", |x| x.state.velocity_m_s),
+        ("flight_path_rad", |x| x.state.flight_path_rad),
+        ("altitude_m", |x| x.state.altitude_m),
+        ("roll_rate_rad_s", |x| x.state.roll_rate_rad_s),
+        ("alpha_rad", |x| x.state.alpha_rad),
+        ("phase_rad", |x| x.state.phase_rad),
+        ("dynamic_pressure_pa", |x| x.env.dynamic_pressure_pa),
+        ("k_alpha", |x| x.env.k_alpha),
+        ("alpha_avg_rad", |x| x.alpha_avg_rad.unwrap_or(f64::NAN)),
+        ("commanded_transverse_n_m", |x| x.commanded.transverse_n_m),
+        ("applied_roll_n_m", |x| x.applied.roll_n_m),
+        ("propellant_kg", |x| x.propellant_kg),
     ];
     for (name, read) in quantities {
         let _ = writeln!(out, "series {name} {:016x}", series(s, read));

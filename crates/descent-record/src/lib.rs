@@ -33,10 +33,10 @@ pub mod track;
 #[cfg(feature = "rerun")]
 pub mod viewer;
 
+pub use self::csv::CsvRecorder;
 /// The Rerun SDK this crate writes with, for what reads its recordings back (the tests).
 #[cfg(feature = "rerun")]
 pub use ::rerun as rerun_sdk;
-pub use self::csv::CsvRecorder;
 pub use memory::MemoryRecorder;
 pub use table::CsvTable;
 

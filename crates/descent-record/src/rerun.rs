@@ -23,8 +23,8 @@ use super::streams::{Identity, Output, Place, beside, open_outputs};
 use super::track::{Cursor, Line, Track};
 use super::{Recorder, statics};
 use descent_core::integrate::seconds;
-use descent_scenario::Scenario;
 use descent_core::sim::{Command, Firing, JetEdge, Level, LogEntry, Observer, Sample, Summary};
+use descent_scenario::Scenario;
 
 pub use super::entities::{
     ALPHA_LIMIT, APPLICATION_ID, MARKS, OMEGA_X_LIMIT, REWIND_ROOT, REWINDS, STEP_TIMELINE, TIMELINE, branch,
@@ -195,8 +195,9 @@ impl RerunRecorder {
     /// output that cannot be replaced stays as it was, with the error kept (the flight
     /// driver then stops the flight).
     fn rewrite(&mut self, number: usize, note: &Line) {
-        self.identity =
-            self.identity.next(format!("descent {} (after rewind {number})", self.shape.scenario.config.name));
+        self.identity = self
+            .identity
+            .next(format!("descent {} (after rewind {number})", self.shape.scenario.config.name));
         let mut replaced = Vec::new();
         for old in std::mem::take(&mut self.outputs) {
             match self.replacement(&old.place, number) {

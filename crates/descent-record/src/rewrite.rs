@@ -13,7 +13,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use rerun::blueprint::BlueprintActivation;
 use rerun::{RecordingStream, SerializationError};
 
-use super::columns::{Columns, FlightExtras, TrackColumns, LimitSeries, text_columns};
+use super::columns::{Columns, FlightExtras, LimitSeries, TrackColumns, text_columns};
 use super::entities::{REWINDS, branch};
 use super::rrd_file::SinkHealth;
 use super::streams::{Output, RerunError};

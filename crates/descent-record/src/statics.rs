@@ -9,8 +9,8 @@ use rerun::RecordingStream;
 use super::columns::LimitSeries;
 use super::entities::{branch, jet_series};
 use descent_core::control::JetId;
-use descent_scenario::Scenario;
 use descent_core::sim::Summary;
+use descent_scenario::Scenario;
 
 /// The limit lines' colour (RGBA) and width (UI points): grey and thin beside the data.
 const LIMIT_COLOR: u32 = 0x9E9E9EFF;

@@ -17,8 +17,14 @@ pub const SCENARIOS: &[Builtin] = &[
         name: "bakry2022-jet-failure",
         text: include_str!("../../../scenarios/bakry2022-jet-failure.toml"),
     },
-    Builtin { name: "bakry2022-averaging", text: include_str!("../../../scenarios/bakry2022-averaging.toml") },
-    Builtin { name: "bakry2022-dispersed", text: include_str!("../../../scenarios/bakry2022-dispersed.toml") },
+    Builtin {
+        name: "bakry2022-averaging",
+        text: include_str!("../../../scenarios/bakry2022-averaging.toml"),
+    },
+    Builtin {
+        name: "bakry2022-dispersed",
+        text: include_str!("../../../scenarios/bakry2022-dispersed.toml"),
+    },
 ];
 
 /// Tables by their path relative to `scenarios/`.
@@ -85,7 +91,10 @@ mod tests {
         }
         let dispersed = crate::load("bakry2022-dispersed", &[]).unwrap();
         let base = descent_core::reference::bakry2022();
-        assert_eq!(dispersed.config, descent_core::config::Config { name: dispersed.config.name.clone(), ..base });
+        assert_eq!(
+            dispersed.config,
+            descent_core::config::Config { name: dispersed.config.name.clone(), ..base }
+        );
     }
 
     #[test]

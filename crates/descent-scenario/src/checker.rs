@@ -20,8 +20,7 @@ impl Checker {
 
     pub(super) fn require(&mut self, section: &str, name: &str, value: f64, ok: bool, rule: &str) -> f64 {
         // A section may be nested (`thrusters.roll`): its key path has one segment per part.
-        let mut segments: Vec<Segment> =
-            section.split('.').map(|s| Segment::Key(s.into())).collect();
+        let mut segments: Vec<Segment> = section.split('.').map(|s| Segment::Key(s.into())).collect();
         segments.push(Segment::Key(name.into()));
         let key = KeyPath(segments);
         if !value.is_finite() {

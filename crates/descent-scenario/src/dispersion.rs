@@ -10,10 +10,10 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
 use super::doc;
-use descent_core::config::KeyPath;
 use super::{CampaignCase, Override, Scenario, ScenarioError};
-use descent_core::config::{Event, EventAction};
 use descent_core::analysis::normal;
+use descent_core::config::KeyPath;
+use descent_core::config::{Event, EventAction};
 use descent_core::control::JetId;
 use descent_core::integrate::ticks;
 

@@ -6,7 +6,7 @@ use descent_core::config::{KeyError, KeyPath, Segment};
 /// The key path of a place serde reported (a field it could not read).
 pub fn key_path_of(path: &serde_path_to_error::Path) -> KeyPath {
     use serde_path_to_error::Segment as S;
-KeyPath(
+    KeyPath(
         path.iter()
             .filter_map(|segment| match segment {
                 S::Seq { index } => Some(Segment::Index(*index)),
@@ -17,8 +17,6 @@ KeyPath(
             .collect(),
     )
 }
-
-
 
 /// Reads a `--set` value: TOML syntax (`0.5`, `true`, `"text"`, `[1, 2]`), and a bare word
 /// (`variable`) as a string.

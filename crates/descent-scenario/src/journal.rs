@@ -4,9 +4,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use descent_core::sim::{Command, EndReason, Expected, JournalEntry, ReplayError, Replayer};
-use descent_core::control::{ControlMode, JetFault, JetId};
 use crate::{KeyPath, Override, Scenario, ScenarioError, Source};
+use descent_core::control::{ControlMode, JetFault, JetId};
+use descent_core::sim::{Command, EndReason, Expected, JournalEntry, ReplayError, Replayer};
 
 /// Version of the journal format.
 pub const JOURNAL_VERSION: u32 = 1;
@@ -198,8 +198,10 @@ impl Journal {
 
     /// Takes over a simulation's journal entries.
     pub fn record(&mut self, entries: &[JournalEntry]) {
-        self.commands =
-            entries.iter().map(|e| JournalLine { t_ns: e.t_ns, action: JournalCommand::from(&e.command) }).collect();
+        self.commands = entries
+            .iter()
+            .map(|e| JournalLine { t_ns: e.t_ns, action: JournalCommand::from(&e.command) })
+            .collect();
     }
 
     pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
@@ -313,9 +315,10 @@ mod tests {
         let text = journal.to_toml().unwrap();
         assert!(matches!(Journal::from_toml(&text), Err(JournalError::Version(99))));
         journal.version = JOURNAL_VERSION;
-        journal
-            .commands
-            .push(JournalLine { t_ns: 0, action: JournalCommand::Fire { jet: "roll".into(), duration_ns: 1 } });
+        journal.commands.push(JournalLine {
+            t_ns: 0,
+            action: JournalCommand::Fire { jet: "roll".into(), duration_ns: 1 },
+        });
         assert!(journal.parsed_commands().unwrap_err().to_string().contains("unknown jet"));
     }
 }

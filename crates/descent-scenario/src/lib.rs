@@ -13,8 +13,8 @@ pub mod dispersion;
 pub mod doc;
 mod error;
 mod events;
-pub mod laws;
 pub mod journal;
+pub mod laws;
 mod load;
 pub mod raw;
 mod scenario;
@@ -28,4 +28,3 @@ pub use events::{Briefing, HIDDEN_DRAWN_FAULTS, HIDDEN_FAULT};
 pub use load::{INPUT_LIMIT_BYTES, from_source, load, read_input, resolve_argument};
 
 pub use scenario::{CampaignCase, Origin, Override, Scenario, Source, raw_value, set_value};
-

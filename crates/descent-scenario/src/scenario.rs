@@ -116,7 +116,8 @@ fn collect_leaves(prefix: &str, table: &toml::Table, keys: &mut Vec<String>) {
 }
 
 /// Sections whose keys cannot change once a run has started.
-pub(crate) const FROZEN_SECTIONS: [&str; 6] = ["scenario", "atmosphere", "entry", "events", "dispersions", "attitude"];
+pub(crate) const FROZEN_SECTIONS: [&str; 6] =
+    ["scenario", "atmosphere", "entry", "events", "dispersions", "attitude"];
 
 impl Scenario {
     /// The whole document as the scenario stands (its events included).
@@ -186,4 +187,3 @@ pub struct CampaignCase {
     /// How many of the scenario's overrides are the base's own (the draw's come after).
     pub base_overrides: usize,
 }
-

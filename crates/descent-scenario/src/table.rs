@@ -16,7 +16,8 @@ pub fn read_table(text: &str) -> Result<AtmosphereTable, TableError> {
             format!("no `altitude_m` column (header is `{}`)", headers.iter().collect::<Vec<_>>().join(",")),
         )
     })?;
-    let density_col = column("density_kg_m3").ok_or_else(|| TableError::at(None, "no `density_kg_m3` column"))?;
+    let density_col =
+        column("density_kg_m3").ok_or_else(|| TableError::at(None, "no `density_kg_m3` column"))?;
     let temperature_col = column("temperature_k");
 
     let mut rows = Vec::new();

@@ -5,17 +5,17 @@ use std::sync::Arc;
 
 use super::checker::Checker;
 use super::doc;
-use descent_core::config::{KeyPath, Segment};
 use super::error::{NotAllowed, TableReadError, cap_echo};
 use super::raw::{AtmosphereModel, EventKind, RawScenario};
 use super::{Location, Override, Problem, Scenario, ScenarioError, Source};
 use descent_core::config::{Config, Criteria, EndConfig, Event, EventAction};
+use descent_core::config::{KeyPath, Segment};
 use descent_core::control::{ControlConfig, JetPair, Thrusters};
-use descent_core::motion::AttitudeConfig;
 use descent_core::control::{JetId, ThrusterMode};
 use descent_core::integrate::{IntegratorConfig, StepControl, Tolerance, ticks};
 use descent_core::model::atmosphere::GLENN_CEILING_M;
 use descent_core::model::{Aero, Atmosphere, AtmosphereTable, Model, Planet, State, Vehicle};
+use descent_core::motion::AttitudeConfig;
 
 /// Building and changing a scenario: every way goes through the same checks.
 impl Scenario {
@@ -50,14 +50,8 @@ impl Scenario {
     pub fn with_overrides(&self, extra: &[Override]) -> Result<Self, ScenarioError> {
         let mut overrides = self.overrides.clone();
         overrides.extend_from_slice(extra);
-        build(
-            self.source.clone(),
-            overrides,
-            TableSource::Loaded(self.table.clone()),
-            false,
-        )
+        build(self.source.clone(), overrides, TableSource::Loaded(self.table.clone()), false)
     }
-
 }
 
 /// How the atmosphere table is obtained.
@@ -512,7 +506,9 @@ fn check_integrator(raw: &RawScenario, c: &mut Checker) -> IntegratorConfig {
             format!("{}: must not exceed integrator.max_step_s = {}", i.min_step_s, i.max_step_s),
         );
     }
-    if i.method.step_control() == StepControl::ErrorEstimate && !(i.min_step_s..=i.max_step_s).contains(&i.step_s) {
+    if i.method.step_control() == StepControl::ErrorEstimate
+        && !(i.min_step_s..=i.max_step_s).contains(&i.step_s)
+    {
         c.problem(
             &key("integrator.step_s"),
             format!(

@@ -128,7 +128,8 @@ fn an_operator_set_on_a_period_start_follows_that_instants_sample() {
     let mut memory = MemoryRecorder::default();
     sim.advance_to(ticks(2.0), &mut memory);
     assert_eq!(sim.t_ns(), ticks(2.0));
-    let set = Command::Set { key: KeyPath::parse("control.period_s").unwrap(), value: SetValue::new("0.125") };
+    let set =
+        Command::Set { key: KeyPath::parse("control.period_s").unwrap(), value: SetValue::new("0.125") };
     sim.apply(set, &mut memory).unwrap();
     sim.run(&mut memory);
     let starts: Vec<i64> =
@@ -146,7 +147,6 @@ fn a_set_of_control_law_takes_command_at_its_instant() {
     assert!(memory.firings.iter().all(|f| f.t_ns < ticks(20.0)), "the Bellman law kept firing after the set");
 }
 
-
 #[test]
 fn an_operator_set_takes_effect_at_the_boundary_and_a_frozen_key_is_refused() {
     let mut sim = Sim::new(scenario(&["end.max_time_s=40"]));
@@ -156,7 +156,8 @@ fn an_operator_set_takes_effect_at_the_boundary_and_a_frozen_key_is_refused() {
     let set = Command::Set { key: KeyPath::parse("control.a_alpha").unwrap(), value: SetValue::new("8.0") };
     sim.apply(set, &mut memory).unwrap();
     assert_eq!(sim.config().control.law_values.get("control.a_alpha"), 8.0);
-    let frozen = Command::Set { key: KeyPath::parse("entry.alpha_rad").unwrap(), value: SetValue::new("0.1") };
+    let frozen =
+        Command::Set { key: KeyPath::parse("entry.alpha_rad").unwrap(), value: SetValue::new("0.1") };
     assert!(sim.apply(frozen, &mut memory).is_err());
     assert_eq!(sim.journal().len(), 1);
     assert_eq!(sim.journal()[0].t_ns, t);
@@ -166,7 +167,11 @@ fn an_operator_set_takes_effect_at_the_boundary_and_a_frozen_key_is_refused() {
 fn attitude_keys_cannot_be_set_during_a_run_and_the_gate_is_checked() {
     let s = scenario(&[]);
     for (key, value) in [("attitude.model", "\"rigid_body\""), ("attitude.transverse_gate_rad", "0.3")] {
-        let set = descent_core::config::Reconfigurable::with_set(&s, &KeyPath::parse(key).unwrap(), &SetValue::new(value));
+        let set = descent_core::config::Reconfigurable::with_set(
+            &s,
+            &KeyPath::parse(key).unwrap(),
+            &SetValue::new(value),
+        );
         assert!(set.is_err(), "{key}");
     }
     let overrides = [Override::parse("attitude.transverse_gate_rad=0").unwrap()];

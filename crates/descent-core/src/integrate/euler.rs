@@ -2,8 +2,8 @@
 //! variable step with a step-doubling error estimate (docs/model.md section 8).
 
 use super::{
-    Dynamics, Integrator, IntegratorConfig, OdeState, Step, StepControl, StepError, Tolerance, next_grid_point,
-    seconds,
+    Dynamics, Integrator, IntegratorConfig, OdeState, Step, StepControl, StepError, Tolerance,
+    next_grid_point, seconds,
 };
 
 /// x + h·f0 over `duration_ns`.
@@ -112,7 +112,13 @@ impl Integrator for FixedEuler {
         })
     }
 
-    fn advance_exact<S: OdeState, D: Dynamics<S>>(&self, _dynamics: &D, x: &S, f0: &S, duration_ns: i64) -> (S, u64) {
+    fn advance_exact<S: OdeState, D: Dynamics<S>>(
+        &self,
+        _dynamics: &D,
+        x: &S,
+        f0: &S,
+        duration_ns: i64,
+    ) -> (S, u64) {
         (euler(x, f0, duration_ns), 0)
     }
 
@@ -150,7 +156,13 @@ impl Integrator for VariableEuler {
         }
     }
 
-    fn advance_exact<S: OdeState, D: Dynamics<S>>(&self, dynamics: &D, x: &S, f0: &S, duration_ns: i64) -> (S, u64) {
+    fn advance_exact<S: OdeState, D: Dynamics<S>>(
+        &self,
+        dynamics: &D,
+        x: &S,
+        f0: &S,
+        duration_ns: i64,
+    ) -> (S, u64) {
         let (_, doubled, evals) = doubled(dynamics, x, f0, duration_ns);
         (doubled, evals)
     }

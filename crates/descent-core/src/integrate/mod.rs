@@ -180,7 +180,13 @@ pub trait Integrator: Clone + std::fmt::Debug + PartialEq {
 
     /// The method's formula over exactly `duration_ns`, without error control (to locate a
     /// crossing inside an accepted step): the state and the extra right-hand-side calls.
-    fn advance_exact<S: OdeState, D: Dynamics<S>>(&self, dynamics: &D, x: &S, f0: &S, duration_ns: i64) -> (S, u64);
+    fn advance_exact<S: OdeState, D: Dynamics<S>>(
+        &self,
+        dynamics: &D,
+        x: &S,
+        f0: &S,
+        duration_ns: i64,
+    ) -> (S, u64);
 
     /// The step the next call will try (before any limit).
     fn current_step_ns(&self) -> i64;

@@ -37,7 +37,13 @@ impl Integrator for Rk4 {
         Rk4::new(config.step_ns)
     }
 
-    fn advance_exact<S: OdeState, D: Dynamics<S>>(&self, dynamics: &D, x: &S, f0: &S, duration_ns: i64) -> (S, u64) {
+    fn advance_exact<S: OdeState, D: Dynamics<S>>(
+        &self,
+        dynamics: &D,
+        x: &S,
+        f0: &S,
+        duration_ns: i64,
+    ) -> (S, u64) {
         (rk4(dynamics, x, f0, duration_ns), 3)
     }
 

@@ -139,7 +139,7 @@ impl AtmosphereTable {
             }
             if with_temperature {
                 let temperature = row.temperature_k.unwrap_or(f64::NAN);
-                if !(temperature > 0.0) {
+                if temperature.is_nan() || temperature <= 0.0 {
                     return Err(TableError::at(line, format!("temperature {temperature} K must be > 0")));
                 }
                 temperatures_k.push(temperature);
@@ -158,7 +158,11 @@ impl AtmosphereTable {
         let segments = altitudes_m
             .windows(2)
             .zip(ln_density.windows(2))
-            .map(|(h, l)| Segment { altitude_m: h[0], ln_density: l[0], ln_density_slope: (l[1] - l[0]) / (h[1] - h[0]) })
+            .map(|(h, l)| Segment {
+                altitude_m: h[0],
+                ln_density: l[0],
+                ln_density_slope: (l[1] - l[0]) / (h[1] - h[0]),
+            })
             .collect();
         let first_spacing = altitudes_m[1] - altitudes_m[0];
         let uniform =

@@ -18,4 +18,3 @@ pub struct Environment {
     /// k_ω(t) = m̄_xA·ω².
     pub k_omega: f64,
 }
-

@@ -61,17 +61,13 @@ impl crate::integrate::OdeState for State {
         self.to_array().into_iter()
     }
 
-    /// x − x is +0 for every finite x and NaN for ±∞ and NaN, so the sum is 0 exactly when
-    /// every component is finite: no branch per component.
     #[inline]
     fn is_finite(&self) -> bool {
-        let zero = |x: f64| x - x;
-        zero(self.velocity_m_s)
-            + zero(self.flight_path_rad)
-            + zero(self.altitude_m)
-            + zero(self.roll_rate_rad_s)
-            + zero(self.alpha_rad)
-            + zero(self.phase_rad)
-            == 0.0
+        self.velocity_m_s.is_finite()
+            && self.flight_path_rad.is_finite()
+            && self.altitude_m.is_finite()
+            && self.roll_rate_rad_s.is_finite()
+            && self.alpha_rad.is_finite()
+            && self.phase_rad.is_finite()
     }
 }

@@ -43,7 +43,13 @@ pub trait AttitudeModel: Clone + std::fmt::Debug {
     fn control_at(&self, physics: &Physics, x: &Self::State, env: &Environment) -> ControlAt;
 
     /// dx/dt at `x` with `control` acting.
-    fn rates(&self, physics: &Physics, x: &Self::State, env: &Environment, control: &ControlAt) -> Self::State;
+    fn rates(
+        &self,
+        physics: &Physics,
+        x: &Self::State,
+        env: &Environment,
+        control: &ControlAt,
+    ) -> Self::State;
 
     /// What the law and the summary see at `x`: V, γ, H, ω_x, α, and θ unwrapped next to
     /// the `previous` view's.

@@ -46,14 +46,8 @@ impl Physics {
             mode,
             jet_torque: Torque::default(),
             jets: JetBank::default(),
-            inverse_arms_per_m: [
-                1.0 / thrusters.roll.arm_m,
-                1.0 / thrusters.transverse.arm_m,
-            ],
-            authority_n_m: [
-                thrusters.roll.authority_n_m(),
-                thrusters.transverse.authority_n_m(),
-            ],
+            inverse_arms_per_m: [1.0 / thrusters.roll.arm_m, 1.0 / thrusters.transverse.arm_m],
+            authority_n_m: [thrusters.roll.authority_n_m(), thrusters.transverse.authority_n_m()],
         }
     }
 

@@ -66,7 +66,13 @@ impl AttitudeModel for RigidBody {
     }
 
     #[inline]
-    fn rates(&self, _physics: &Physics, x: &RigidState, env: &Environment, control: &ControlAt) -> RigidState {
+    fn rates(
+        &self,
+        _physics: &Physics,
+        x: &RigidState,
+        env: &Environment,
+        control: &ControlAt,
+    ) -> RigidState {
         self.dynamics.rates(x, env, Self::body_torque(control.applied))
     }
 

@@ -121,7 +121,11 @@ impl<S: Reconfigurable> AnySim<S> {
         on_model!(self, sim => sim.run(observer))
     }
     /// See [`Sim::apply`].
-    pub fn apply<O: Observer + ?Sized>(&mut self, command: Command, observer: &mut O) -> Result<(), CommandError> {
+    pub fn apply<O: Observer + ?Sized>(
+        &mut self,
+        command: Command,
+        observer: &mut O,
+    ) -> Result<(), CommandError> {
         on_model!(self, sim => sim.apply(command, observer))
     }
     pub fn interrupt<O: Observer + ?Sized>(&mut self, observer: &mut O) {

@@ -1,7 +1,7 @@
 //! What an operator (or a scenario event) can do to a running simulation.
 
-use crate::control::{ControlMode, JetFault, JetId};
 use crate::config::{KeyPath, SetValue};
+use crate::control::{ControlMode, JetFault, JetId};
 
 /// A command, applied at the step boundary where the simulation stands.
 #[derive(Clone, Debug, PartialEq)]

@@ -16,8 +16,13 @@ pub enum EndReason {
 }
 
 impl EndReason {
-    pub const ALL: [EndReason; 5] =
-        [EndReason::Parachute, EndReason::Ground, EndReason::TimeLimit, EndReason::Quit, EndReason::Interrupted];
+    pub const ALL: [EndReason; 5] = [
+        EndReason::Parachute,
+        EndReason::Ground,
+        EndReason::TimeLimit,
+        EndReason::Quit,
+        EndReason::Interrupted,
+    ];
 
     /// The name the JSON and the CSVs use (`time_limit`).
     pub fn name(self) -> &'static str {
@@ -103,4 +108,3 @@ impl TryFrom<String> for RunEnd {
         RunEnd::from_name(&name).ok_or(UnknownEnd(name))
     }
 }
-

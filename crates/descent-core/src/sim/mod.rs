@@ -12,20 +12,20 @@ pub mod stats;
 mod summary;
 mod summary_text;
 
+pub use any::AnySim;
 pub use command::{Command, CommandError};
+pub use end::{EndReason, RunEnd};
 pub use memory::MemoryRecorder;
 pub use observer::{Firing, JetEdge, Level, LogEntry, Observer, Sample};
-pub use any::AnySim;
 pub use replay::{Expected, ReplayError, Replayer};
-pub use end::{EndReason, RunEnd};
 pub use summary::{Criterion, Summary};
 pub use summary_text::NO_GAINS;
 
+use crate::config::{EventAction, Reconfigurable};
 use crate::control::pulse::JetAvailability;
 use crate::control::{
     Channel, ControlMode, JetBank, JetFault, JetId, Polarity, PulseChannel, ThrusterMode, Torque,
 };
-use crate::config::{EventAction, Reconfigurable};
 use crate::integrate::{Dynamics, OdeState, Stepper, locate_crossing, seconds};
 use crate::model::{Environment, STANDARD_GRAVITY_M_S2, State};
 use crate::motion::{AttitudeModel, Physics, rates_at};
@@ -466,7 +466,9 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         // past now, but the sample due now is still taken (with the new period).
         let period_due = self.t_ns >= self.next_period_ns;
         let mut applied = false;
-        while let Some(event) = self.scenario.config().events.get(self.next_event).filter(|e| e.at_ns <= self.t_ns) {
+        while let Some(event) =
+            self.scenario.config().events.get(self.next_event).filter(|e| e.at_ns <= self.t_ns)
+        {
             let action = event.action.clone();
             self.next_event += 1;
             self.apply_event(&action, observer);
@@ -622,10 +624,8 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
                 }
             }
             Command::Set { key, value } => {
-                let updated = self
-                    .scenario
-                    .with_set(key, value)
-                    .map_err(|e| CommandError::Invalid(e.to_string()))?;
+                let updated =
+                    self.scenario.with_set(key, value).map_err(|e| CommandError::Invalid(e.to_string()))?;
                 self.adopt(updated);
             }
             Command::Fire { jet, duration_ns } => {
@@ -738,7 +738,8 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         self.stats.k_alpha_bound_exceeded_ns = Some(self.t_ns);
         let text = format!(
             "averaging assumption violated: k_alpha = {} exceeds its bound {}",
-            self.env.k_alpha, self.scenario.config().k_alpha_bound
+            self.env.k_alpha,
+            self.scenario.config().k_alpha_bound
         );
         self.log(observer, Level::Warning, text);
     }

@@ -85,7 +85,11 @@ pub struct Replayer {
 impl Replayer {
     /// A replayer of `commands` (in time order) that ends the flight at `stop`, where the
     /// flown flight quit or was interrupted, and checks itself against `expected`.
-    pub fn new(commands: Vec<(i64, Command)>, stop: Option<(i64, EndReason)>, expected: Option<Expected>) -> Self {
+    pub fn new(
+        commands: Vec<(i64, Command)>,
+        stop: Option<(i64, EndReason)>,
+        expected: Option<Expected>,
+    ) -> Self {
         Self { commands, next: 0, stop, expected }
     }
 
@@ -145,4 +149,3 @@ impl Replayer {
         self.expected = None;
     }
 }
-

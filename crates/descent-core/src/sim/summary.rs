@@ -7,9 +7,9 @@ use serde::Serialize;
 use super::end::{EndReason, RunEnd};
 use super::{Sim, Status};
 use crate::config::Reconfigurable;
-use crate::motion::AttitudeModel;
 use crate::control::{ControlMode, JetId, ThrusterMode};
 use crate::integrate::seconds;
+use crate::motion::AttitudeModel;
 
 /// One criterion at the end of the run.
 #[derive(Clone, Debug, PartialEq, Serialize)]

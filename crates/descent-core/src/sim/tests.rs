@@ -137,7 +137,11 @@ fn steps_land_exactly_on_jet_edges_and_control_boundaries() {
 fn the_parachute_crossing_is_located_within_a_millimetre() {
     let variable = |c: &mut Config| c.integrator.method = Method::Variable;
     let coarse = |c: &mut Config| c.integrator.step_ns = ticks(0.01);
-    for (name, config) in [("fixed 1 ms", scenario(|_| {})), ("variable", scenario(variable)), ("fixed 10 ms", scenario(coarse))] {
+    for (name, config) in [
+        ("fixed 1 ms", scenario(|_| {})),
+        ("variable", scenario(variable)),
+        ("fixed 10 ms", scenario(coarse)),
+    ] {
         let (sim, _) = fly(config);
         let summary = sim.summary();
         assert_eq!(summary.end_reason, crate::sim::RunEnd::PARACHUTE, "{name}");
@@ -149,21 +153,9 @@ fn the_parachute_crossing_is_located_within_a_millimetre() {
 fn a_failed_jet_never_fires_and_a_stuck_jet_fires_until_restored() {
     let mut s = scenario(|_| {});
     s.events = std::sync::Arc::new(vec![
-        Event {
-            at_ns: ticks(20.0),
-            action: EventAction::FailOff(JetId::RollMinus),
-            file_index: 0,
-        },
-        Event {
-            at_ns: ticks(30.0),
-            action: EventAction::StuckOn(JetId::TransversePlus),
-            file_index: 1,
-        },
-        Event {
-            at_ns: ticks(32.5),
-            action: EventAction::Restore(JetId::TransversePlus),
-            file_index: 2,
-        },
+        Event { at_ns: ticks(20.0), action: EventAction::FailOff(JetId::RollMinus), file_index: 0 },
+        Event { at_ns: ticks(30.0), action: EventAction::StuckOn(JetId::TransversePlus), file_index: 1 },
+        Event { at_ns: ticks(32.5), action: EventAction::Restore(JetId::TransversePlus), file_index: 2 },
     ]);
     let mut sim = PaperSim::new(s);
     let mut memory = MemoryRecorder::default();

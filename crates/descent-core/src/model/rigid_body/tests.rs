@@ -174,7 +174,9 @@ fn from_rest_the_pitch_oscillates_through_zero_at_twice_the_frequency() {
     let omega = 1.0;
     let x0 = RigidState::at_entry(&entry(0.1, 0.0));
     let mut alphas = Vec::new();
-    fly_frozen(&body, pressure_for(omega), x0, 20_000, |x| alphas.push(RigidDynamics::view(x, 0.0).alpha_rad));
+    fly_frozen(&body, pressure_for(omega), x0, 20_000, |x| {
+        alphas.push(RigidDynamics::view(x, 0.0).alpha_rad)
+    });
     // α = |α0·cos ωt| has its minima (α = 0) π/ω apart.
     let minima: Vec<usize> =
         (1..alphas.len() - 1).filter(|&i| alphas[i] < alphas[i - 1] && alphas[i] <= alphas[i + 1]).collect();
