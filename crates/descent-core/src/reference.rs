@@ -6,6 +6,7 @@
 use std::sync::{Arc, OnceLock};
 
 use crate::config::{Config, Criteria, EndConfig, Event, EventAction};
+use crate::control::external::FaultPolicy;
 use crate::control::law::Fallback;
 use crate::control::{
     ControlConfig, ControlMode, JetId, JetPair, LawKind, LawValues, ThrusterMode, Thrusters,
@@ -115,6 +116,7 @@ pub fn bakry2022() -> Config {
             mode: ControlMode::BELLMAN,
             law_values: law_values(&bellman, &criteria),
             period_ns: ticks(0.25),
+            law_fault: FaultPolicy::Abort,
         },
         thrusters: Thrusters {
             mode: ThrusterMode::Pulse,

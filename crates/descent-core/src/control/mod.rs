@@ -3,6 +3,7 @@
 //! between the paper's signals u and jet torques, and the jets in pulse and ideal mode with
 //! their faults (docs/model.md section 7).
 
+pub mod external;
 pub mod jets;
 pub mod law;
 pub mod pulse;
@@ -29,6 +30,8 @@ pub struct ControlConfig {
     pub mode: ControlMode,
     pub law_values: LawValues,
     pub period_ns: i64,
+    /// What a fault of an external law does to the flight.
+    pub law_fault: external::FaultPolicy,
 }
 
 /// One pair of opposed jets.
@@ -131,6 +134,9 @@ pub enum ControlMode {
     Off,
     /// The operator fires pulses by hand.
     Manual,
+    /// A law outside the engine (`control.law = "external"`): the team's flight software,
+    /// asked at every control-period start through a [`external::LawPort`].
+    External,
 }
 
 /// A name that is no control mode.
@@ -147,22 +153,31 @@ impl ControlMode {
             ControlMode::Law(kind) => kind.name(),
             ControlMode::Off => "off",
             ControlMode::Manual => "manual",
+            ControlMode::External => "external",
         }
     }
 
-    /// Every mode, laws first, in the order the console cycles through them.
+    /// Every mode the console cycles through, laws first (an external law is not in the
+    /// cycle: it is connected when the flight starts, or not at all).
     pub fn all() -> Vec<ControlMode> {
         let mut modes: Vec<ControlMode> = LawKind::ALL.iter().map(|&k| ControlMode::Law(k)).collect();
         modes.extend([ControlMode::Off, ControlMode::Manual]);
         modes
     }
 
+    /// Every mode a name can give: the cycle's, and `external`.
+    pub fn named() -> Vec<ControlMode> {
+        let mut modes = Self::all();
+        modes.push(ControlMode::External);
+        modes
+    }
+
     pub fn names() -> Vec<&'static str> {
-        Self::all().into_iter().map(Self::name).collect()
+        Self::named().into_iter().map(Self::name).collect()
     }
 
     pub fn from_name(name: &str) -> Result<Self, UnknownMode> {
-        Self::all().into_iter().find(|m| m.name() == name).ok_or_else(|| UnknownMode(name.to_string()))
+        Self::named().into_iter().find(|m| m.name() == name).ok_or_else(|| UnknownMode(name.to_string()))
     }
 
     /// The mode after this one in the console's cycle.

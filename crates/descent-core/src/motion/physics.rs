@@ -62,7 +62,7 @@ impl Physics {
     pub fn law_in_command(&self) -> Option<&Law> {
         match self.mode {
             ControlMode::Law(_) => Some(&self.law),
-            ControlMode::Off | ControlMode::Manual => None,
+            ControlMode::Off | ControlMode::Manual | ControlMode::External => None,
         }
     }
 
@@ -140,8 +140,9 @@ impl Physics {
         self.torque_of_demand(demand, env)
     }
 
+    /// The torque a demand asks for (the paper's signals through ε, I and ω).
     #[inline(always)]
-    fn torque_of_demand(&self, demand: Option<Demand>, env: &Environment) -> Torque {
+    pub fn torque_of_demand(&self, demand: Option<Demand>, env: &Environment) -> Torque {
         match demand {
             None => Torque::default(),
             Some(Demand::Signals(u)) => torque_for(u, self.model.epsilon, env, &self.model.vehicle),
@@ -189,9 +190,11 @@ impl Physics {
     /// K_α, K_ω of the law in command; zero while none is (nothing decays); None for a
     /// law without linear gains (the averaged prediction is then n/a).
     pub fn active_gains(&self) -> Option<Gains> {
-        match self.law_in_command() {
-            Some(law) => law.gains(),
-            None => Some(Gains { k_alpha: 0.0, k_omega: 0.0 }),
+        match (self.mode, self.law_in_command()) {
+            // An external law's gains are unknown, if it has any.
+            (ControlMode::External, _) => None,
+            (_, Some(law)) => law.gains(),
+            (_, None) => Some(Gains { k_alpha: 0.0, k_omega: 0.0 }),
         }
     }
 }

@@ -7,6 +7,7 @@ use super::{
     stats::Stats,
 };
 use crate::config::{Config, Reconfigurable};
+use crate::control::external::{LawPort, TapeEntry};
 use crate::control::{ControlMode, JetBank, JetId, PulseChannel};
 use crate::integrate::Stepper;
 use crate::model::{Environment, State};
@@ -110,6 +111,14 @@ impl<S: Reconfigurable> AnySim<S> {
     }
     pub fn propellant_kg(&self) -> f64 {
         on_model!(self, sim => sim.propellant_kg())
+    }
+
+    /// See [`Sim::connect_law`].
+    pub fn connect_law(&mut self, port: Box<dyn LawPort + Send>) {
+        on_model!(self, sim => sim.connect_law(port))
+    }
+    pub fn law_tape(&self) -> &[TapeEntry] {
+        on_model!(self, sim => sim.law_tape())
     }
 
     /// See [`Sim::advance_to`].

@@ -53,6 +53,8 @@ impl EndReason {
 pub enum RunEnd {
     Ended(EndReason),
     Failed,
+    /// The external law failed and the flight was aborted there.
+    LawFault,
     Running,
 }
 
@@ -64,13 +66,14 @@ impl RunEnd {
         match self {
             RunEnd::Ended(reason) => reason.name(),
             RunEnd::Failed => "failed",
+            RunEnd::LawFault => "law_fault",
             RunEnd::Running => "running",
         }
     }
 
     /// Every way a run can stand.
     pub fn all() -> impl Iterator<Item = RunEnd> {
-        EndReason::ALL.into_iter().map(RunEnd::Ended).chain([RunEnd::Failed, RunEnd::Running])
+        EndReason::ALL.into_iter().map(RunEnd::Ended).chain([RunEnd::Failed, RunEnd::LawFault, RunEnd::Running])
     }
 
     /// The end named `name` (as [`RunEnd::name`] spells it).

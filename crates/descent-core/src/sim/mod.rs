@@ -5,6 +5,7 @@
 mod any;
 mod command;
 mod end;
+mod external;
 mod memory;
 mod observer;
 pub mod replay;
@@ -52,6 +53,9 @@ pub enum SimError {
     /// An output the flight writes to failed (a full disk): the flight stops there.
     #[error("an output failed at t = {time_s} s: {message}")]
     Output { time_s: f64, message: String },
+    /// The external law failed and `--law-fault abort` ends the flight there.
+    #[error("the external law failed at t = {time_s} s: {reason}")]
+    LawFault { time_s: f64, reason: String },
 }
 
 /// Where a run stands.
@@ -129,6 +133,8 @@ pub struct Sim<M: AttitudeModel, S: Reconfigurable> {
     status: Status,
     started: bool,
     journal: Vec<JournalEntry>,
+    /// The external law, when one flies (see `sim::external`).
+    law: external::ExternalLaw,
 }
 
 impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
@@ -176,6 +182,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             status: Status::Running,
             started: false,
             journal: Vec::new(),
+            law: external::ExternalLaw::default(),
             scenario,
         }
     }
@@ -483,8 +490,18 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         if self.physics.thrusters.mode == ThrusterMode::Pulse && period_due {
             let period_ns = self.scenario.config().control.period_ns;
             self.next_period_ns = crate::integrate::next_grid_point(self.t_ns, period_ns);
-            if self.physics.law_in_command().is_some() {
-                self.sample_law_and_fire(observer);
+            match self.physics.mode {
+                ControlMode::Law(_) => {
+                    self.physics.sample_law(&self.x, &self.env);
+                    self.commanded = self.physics.demand(&self.x, &self.env);
+                    self.fire_commanded(observer);
+                }
+                ControlMode::External => {
+                    if self.ask_external_law(observer) {
+                        self.fire_commanded(observer);
+                    }
+                }
+                ControlMode::Off | ControlMode::Manual => {}
             }
         }
     }
@@ -537,14 +554,13 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         next.max(self.t_ns + 1)
     }
 
-    /// Pulse mode, at a period start (the next one already set): the law's demand, modulated
-    /// per channel over the period that starts now.
-    fn sample_law_and_fire<O: Observer + ?Sized>(&mut self, observer: &mut O) {
+    /// Pulse mode, at a period start (the next one already set): the law's demand (in
+    /// `commanded`) through the model's gate, modulated per channel over the period that
+    /// starts now.
+    fn fire_commanded<O: Observer + ?Sized>(&mut self, observer: &mut O) {
         // T_c, except for the first period after a new `control.period_s` that starts off its
         // own grid: it ends at the grid's next point, and no pulse may outlast it.
         let period_ns = self.next_period_ns - self.t_ns;
-        self.physics.sample_law(&self.x, &self.env);
-        self.commanded = self.physics.demand(&self.x, &self.env);
         self.commanded.transverse_n_m =
             self.motion.gate_transverse(&self.xm, &self.env, self.commanded.transverse_n_m);
         let thrusters = self.physics.thrusters;
@@ -795,6 +811,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         match self.scenario.config().control.mode {
             ControlMode::Law(kind) => ControlMode::Law(kind),
             ControlMode::Off | ControlMode::Manual => ControlMode::BELLMAN,
+            ControlMode::External => ControlMode::External,
         }
     }
 
@@ -947,5 +964,7 @@ fn step_to_end<S: OdeState, D: Dynamics<S>>(
     Ok(end)
 }
 
+#[cfg(test)]
+mod external_tests;
 #[cfg(test)]
 mod tests;

@@ -2,6 +2,7 @@
 //! samples at the output rate, every jet edge and firing exactly, and log lines.
 
 use super::Command;
+use crate::control::external::LawReply;
 use crate::control::{JetId, Torque};
 use crate::model::{Environment, State};
 
@@ -95,6 +96,8 @@ pub trait Observer {
     fn log(&mut self, _entry: &LogEntry) {}
     /// An operator command took effect at `t_ns` (after its log line).
     fn command(&mut self, _t_ns: i64, _command: &Command) {}
+    /// The external law answered at a control-period start (`t_ns`).
+    fn law(&mut self, _t_ns: i64, _reply: &LawReply) {}
 }
 
 /// Observes nothing (the fastest run).
@@ -117,6 +120,9 @@ macro_rules! forward_observer {
         }
         fn command(&mut self, t_ns: i64, command: &Command) {
             (**self).command(t_ns, command)
+        }
+        fn law(&mut self, t_ns: i64, reply: &LawReply) {
+            (**self).law(t_ns, reply)
         }
     };
 }
@@ -151,6 +157,10 @@ impl<A: Observer, B: Observer> Observer for (A, B) {
         self.0.command(t_ns, command);
         self.1.command(t_ns, command);
     }
+    fn law(&mut self, t_ns: i64, reply: &LawReply) {
+        self.0.law(t_ns, reply);
+        self.1.law(t_ns, reply);
+    }
 }
 
 /// Any number of observers.
@@ -169,5 +179,8 @@ impl<T: Observer> Observer for Vec<T> {
     }
     fn command(&mut self, t_ns: i64, command: &Command) {
         self.iter_mut().for_each(|o| o.command(t_ns, command));
+    }
+    fn law(&mut self, t_ns: i64, reply: &LawReply) {
+        self.iter_mut().for_each(|o| o.law(t_ns, reply));
     }
 }

@@ -113,6 +113,7 @@ impl Summary {
         let (end_reason, error) = match sim.status() {
             Status::Running => (RunEnd::Running, None),
             Status::Ended(reason) => (RunEnd::from(*reason), None),
+            Status::Failed(e @ super::SimError::LawFault { .. }) => (RunEnd::LawFault, Some(e.to_string())),
             Status::Failed(e) => (RunEnd::Failed, Some(e.to_string())),
         };
         let mach_end = sim.physics().model.mach(x);

@@ -21,6 +21,7 @@ fn no_deploy(end: super::RunEnd) -> &'static str {
         RunEnd::Ended(EndReason::Quit) => "the operator quit",
         RunEnd::Ended(EndReason::Interrupted) => "the run was interrupted",
         RunEnd::Failed => "the run failed",
+        RunEnd::LawFault => "the external law failed",
         RunEnd::Running => "the run is still going",
     }
 }
