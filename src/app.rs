@@ -4,8 +4,9 @@
 
 use std::io::IsTerminal;
 
-use crate::cli::{Cli, Command, RunArgs};
-use crate::run::{campaign, check, compare, compare_models, headless, report, summarize, sweep};
+use crate::cli::{Cli, Command, LawArgs, RunArgs};
+use crate::run::{campaign, check, compare, compare_models, headless, law_check, report, summarize, sweep};
+use crate::session::law::LawOptions;
 use crate::session::options::{CampaignOptions, ConsoleOptions, OutputOptions, SweepOptions};
 use descent_scenario::Briefing;
 
@@ -17,12 +18,14 @@ pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
         None => console(&RunArgs::default()),
         Some(Command::Run(args)) => console(&args),
         Some(Command::Sim(args)) => {
-            let mut scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
+            let law = law_options(&args.law)?;
+            let mut scenario = load_with_law(&args.scenario.scenario, &args.scenario.set, &law)?;
             if let Some(index) = args.run_index {
                 let tell = (!args.output.quiet).then_some(Briefing::Full);
                 scenario = campaign_case(&scenario, args.seed, index, tell)?;
             }
-            headless::run(scenario, &OutputOptions::from(&args.output))
+            let flying = headless::Flying { law, journal: args.journal.clone() };
+            headless::run(scenario, &OutputOptions::from(&args.output), &flying)
         }
         Some(Command::Check(args)) => {
             let scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
@@ -39,15 +42,24 @@ pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
         }
         Some(Command::Replay(args)) => {
             let (scenario, replayer) = load_journal(&args.journal)?;
-            headless::replay(scenario, replayer, &OutputOptions::from(&args.output))
+            let output = OutputOptions::from(&args.output);
+            match &args.verify_law {
+                Some(command) => law_check::verify(scenario, replayer, &output, command),
+                None => headless::replay(scenario, replayer, &output),
+            }
         }
         Some(Command::Mc(args)) => {
-            let scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
-            campaign::run(scenario, &CampaignOptions::from(&args))
+            let law = law_options(&args.law)?;
+            let scenario = load_with_law(&args.scenario.scenario, &args.scenario.set, &law)?;
+            campaign::run(scenario, &CampaignOptions::from(&args), &law)
         }
         Some(Command::Sweep(args)) => {
-            let scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
-            sweep::run(scenario, &SweepOptions::from(&args))
+            let law = law_options(&args.law)?;
+            let scenario = load_with_law(&args.scenario.scenario, &args.scenario.set, &law)?;
+            sweep::run(scenario, &SweepOptions::from(&args), &law)
+        }
+        Some(Command::LawCheck(args)) => {
+            law_check::run(&args.command, args.law_timeout, args.law_start_timeout)
         }
         Some(Command::Summarize(args)) => {
             summarize::run(&summarize::SummarizeOptions { csvs: args.csvs.clone(), json: args.json })
@@ -59,10 +71,26 @@ pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
     }
 }
 
+/// The external law the flags ask for (a bad address is a usage error).
+fn law_options(args: &LawArgs) -> Result<LawOptions, Failure> {
+    args.options().map_err(|e| Failure::setup(anyhow::anyhow!(e)))
+}
+
+/// A scenario with its `--set`s and those the law flags stand for.
+fn load_with_law(
+    argument: &str,
+    set: &[String],
+    law: &LawOptions,
+) -> Result<descent_scenario::Scenario, Failure> {
+    let sets: Vec<String> = set.iter().cloned().chain(law.overrides()).collect();
+    load_scenario(argument, &sets)
+}
+
 /// `descent` / `descent run`: the console, or the same flight headless when stdout is not a
 /// terminal (then what `descent sim` with the same flags prints).
 fn console(args: &RunArgs) -> Result<Outcome, Failure> {
     let output = OutputOptions::from(&args.output);
+    let law = law_options(&args.law)?;
     let (scenario, replayer) = match &args.replay {
         Some(journal) => {
             let (scenario, replayer) = load_journal(journal)?;
@@ -70,7 +98,7 @@ fn console(args: &RunArgs) -> Result<Outcome, Failure> {
         }
         None => {
             let name = args.scenario.as_deref().unwrap_or(descent_scenario::builtin::DEFAULT);
-            let mut scenario = load_scenario(name, &args.set)?;
+            let mut scenario = load_with_law(name, &args.set, &law)?;
             if let Some(index) = args.run_index {
                 let briefing = if args.drill { Briefing::Drill } else { Briefing::Full };
                 let tell = (!args.output.quiet).then_some(briefing);
@@ -89,8 +117,8 @@ fn console(args: &RunArgs) -> Result<Outcome, Failure> {
         say("stdout is not a terminal, so the console cannot open; running headless instead");
         return match replayer {
             Some(replayer) => headless::replay(scenario, replayer, &output),
-            None => headless::run(scenario, &output),
+            None => headless::run(scenario, &output, &headless::Flying { law, journal: None }),
         };
     }
-    crate::tui::run(scenario, replayer, &output, ConsoleOptions::from(args))
+    crate::tui::run(scenario, replayer, &output, ConsoleOptions::from(args), &law)
 }

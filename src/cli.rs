@@ -7,9 +7,11 @@ use clap::{Args, Parser, Subcommand};
 use descent_scenario::Briefing;
 
 use crate::session::EXIT_CODES;
+use crate::session::law::{LawAddress, LawOptions};
 use crate::session::options::{
     CampaignOptions, ConsoleOptions, OutputOptions, Range, RecordOptions, Shard, SweepOptions,
 };
+use descent_core::control::external::FaultPolicy;
 
 #[derive(Debug, Parser)]
 #[command(
@@ -54,6 +56,46 @@ pub enum Command {
     Sweep(SweepArgs),
     /// List the built-in scenarios
     Scenarios,
+    /// Check that a command speaks descent-law/1: handshake, reset, the steps of a bakry2022 flight
+    #[command(name = "law-check", after_help = LAW_CHECK_HELP)]
+    LawCheck(LawCheckArgs),
+}
+
+/// An external control law (docs/protocols.md): how to reach it and what its faults do.
+#[derive(Debug, Args, Clone, Default)]
+pub struct LawArgs {
+    /// Fly an external control law: start CMD (split into words as a shell would; no shell runs it) and speak descent-law/1 with it on its stdin and stdout
+    #[arg(long, value_name = "CMD", conflicts_with = "law_connect")]
+    pub law_exec: Option<String>,
+    /// Fly an external law already running at unix:PATH or tcp:127.0.0.1:PORT (loopback only)
+    #[arg(long, value_name = "ADDR")]
+    pub law_connect: Option<String>,
+    /// What a fault of the external law does: abort (the run ends as law_fault, exit 3), hold (its last demand stays), fallback (the Bellman law takes over)
+    #[arg(long, value_name = "POLICY", value_parser = ["abort", "hold", "fallback"])]
+    pub law_fault: Option<String>,
+    /// Seconds to wait for each demand of the external law (default 2)
+    #[arg(long, value_name = "SECONDS")]
+    pub law_timeout: Option<f64>,
+    /// Seconds to wait for the external law's hello (default 10)
+    #[arg(long, value_name = "SECONDS")]
+    pub law_start_timeout: Option<f64>,
+}
+
+pub const LAW_CHECK_HELP: &str = "\
+Exit codes: 0 the law conforms; 1 it does not (the first violation is printed); 2 bad usage or the
+law could not be started.";
+
+#[derive(Debug, Args)]
+pub struct LawCheckArgs {
+    /// The law's command (split into words as a shell would)
+    #[arg(value_name = "CMD")]
+    pub command: String,
+    /// Seconds to wait for each answer (default 2)
+    #[arg(long, value_name = "SECONDS")]
+    pub law_timeout: Option<f64>,
+    /// Seconds to wait for the hello (default 10)
+    #[arg(long, value_name = "SECONDS")]
+    pub law_start_timeout: Option<f64>,
 }
 
 /// A scenario and its overrides.
@@ -106,6 +148,11 @@ pub struct SimArgs {
     pub scenario: ScenarioArgs,
     #[command(flatten)]
     pub output: OutputArgs,
+    #[command(flatten)]
+    pub law: LawArgs,
+    /// Write the flight's journal to PATH (what `descent replay` flies again; with an external law, its tape)
+    #[arg(long, value_name = "PATH")]
+    pub journal: Option<PathBuf>,
     /// Fly run K of a campaign (`descent mc`) alone, with its dispersed values
     #[arg(long, value_name = "K")]
     pub run_index: Option<u64>,
@@ -129,6 +176,8 @@ runs are kept: those whose flight had ended, in index order, so the kept indices
 pub struct McArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub law: LawArgs,
     /// Number of runs in the campaign
     #[arg(long, value_name = "N")]
     pub runs: u64,
@@ -178,6 +227,8 @@ pub struct SummarizeArgs {
 pub struct SweepArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub law: LawArgs,
     /// KEY=START:STOP:COUNT, KEY=log:START:STOP:COUNT or KEY=a,b,c (once or twice)
     #[arg(long = "set-range", value_name = "KEY=SPEC", required = true)]
     pub set_range: Vec<Range>,
@@ -212,6 +263,8 @@ pub struct RunArgs {
     /// Output flags (used as `descent sim` uses them; the CSV/JSON ones when there is no terminal)
     #[command(flatten)]
     pub output: OutputArgs,
+    #[command(flatten)]
+    pub law: LawArgs,
 }
 
 /// `descent run --help`: how its flags go together (the exit codes follow).
@@ -225,11 +278,14 @@ with the same case flown by the law alone.";
 
 #[derive(Debug, Args)]
 pub struct ReplayArgs {
-    /// A journal written by the console (*.journal.toml)
+    /// A journal written by the console or by `descent sim --journal` (*.journal.toml)
     #[arg(value_name = "JOURNAL")]
     pub journal: PathBuf,
     #[command(flatten)]
     pub output: OutputArgs,
+    /// Fly it again with the external law CMD in the loop and report the first period whose demand differs from the journal's, bit for bit (exit 0 when every demand matched, 1 when one differs)
+    #[arg(long, value_name = "CMD")]
+    pub verify_law: Option<String>,
 }
 
 #[derive(Debug, Args)]
@@ -274,6 +330,25 @@ impl From<&OutputArgs> for OutputOptions {
             quiet: args.quiet,
             recording: RecordOptions::from(&args.recording),
         }
+    }
+}
+
+impl LawArgs {
+    /// The external law the flags ask for; a bad address is refused here (exit 2).
+    pub fn options(&self) -> Result<LawOptions, String> {
+        let address = match (&self.law_exec, &self.law_connect) {
+            (Some(command), _) => {
+                Some(LawAddress::Exec { command: command.clone(), folder: PathBuf::from(".") })
+            }
+            (None, Some(text)) => Some(LawAddress::connect(text)?),
+            (None, None) => None,
+        };
+        Ok(LawOptions {
+            address,
+            fault: self.law_fault.as_deref().and_then(FaultPolicy::from_name),
+            timeout_s: self.law_timeout,
+            start_timeout_s: self.law_start_timeout,
+        })
     }
 }
 

@@ -13,6 +13,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 use super::campaign_report::{self, CampaignId, InvalidDraw, Limits, RowOutcome, RunRow};
+use crate::session::law::{LawHandle, LawOptions, WorkerLaws};
 use crate::session::options::CampaignOptions;
 use crate::session::outputs::{RECORDINGS_FOLDER, default_recording_path};
 use crate::session::{Failure, Finished, Flight, Interrupt, Outcome, interrupt, print, say};
@@ -82,20 +83,38 @@ pub fn run_scenario(
     Ok((draw, scenario))
 }
 
-/// Flies one run to its end (or until an interrupt), headless, writing to `recorders`.
-pub fn fly(scenario: Scenario, recorders: Vec<Box<dyn Recorder>>, interrupt: &Interrupt) -> Finished {
+/// Flies one run to its end (or until an interrupt), headless, writing to `recorders`, with
+/// the external law `law` if it has one (reset for this run).
+pub fn fly(
+    scenario: Scenario,
+    recorders: Vec<Box<dyn Recorder>>,
+    interrupt: &Interrupt,
+    law: Option<LawHandle>,
+) -> Result<Finished, String> {
     let mut flight = Flight::new(scenario, (), recorders);
+    if let Some(law) = law {
+        flight = flight.with_law(law).map_err(|e| e.to_string())?;
+    }
     // No journal is replayed, so advancing cannot fail.
     let _no_journal = flight.run_to_end(interrupt);
-    flight.finish()
+    Ok(flight.finish())
 }
 
-fn run_one(base: &Scenario, dispersions: &Dispersions, seed: u64, index: u64) -> RunResult {
-    match run_scenario(base, dispersions, seed, index) {
-        Ok((draw, scenario)) => {
-            let summary = fly(scenario, Vec::new(), &Interrupt::signals()).summary;
-            RunResult { draw, summary: Some(summary), error: None }
-        }
+fn run_one(
+    base: &Scenario,
+    dispersions: &Dispersions,
+    seed: u64,
+    index: u64,
+    laws: &WorkerLaws,
+) -> RunResult {
+    let flown = run_scenario(base, dispersions, seed, index).map_err(|e| e.to_string()).and_then(
+        |(draw, scenario)| {
+            let finished = fly(scenario, Vec::new(), &Interrupt::signals(), laws.get()?)?;
+            Ok((draw, finished.summary))
+        },
+    );
+    match flown {
+        Ok((draw, summary)) => RunResult { draw, summary: Some(summary), error: None },
         Err(error) => {
             let draw = dispersions.draw(seed, index).unwrap_or(Draw {
                 run_index: index,
@@ -109,7 +128,7 @@ fn run_one(base: &Scenario, dispersions: &Dispersions, seed: u64, index: u64) ->
     }
 }
 
-pub fn run(base: Scenario, campaign: &CampaignOptions) -> Result<Outcome, Failure> {
+pub fn run(base: Scenario, campaign: &CampaignOptions, law: &LawOptions) -> Result<Outcome, Failure> {
     let dispersions = Dispersions::parse(&base).map_err(Failure::setup)?;
     if dispersions.is_empty() && !campaign.quiet {
         say(&format!("{} has no [dispersions]: every run is the nominal flight", base.config.name));
@@ -122,7 +141,8 @@ pub fn run(base: Scenario, campaign: &CampaignOptions) -> Result<Outcome, Failur
     let mut csv = match &campaign.csv {
         Some(path) => {
             let id = campaign_id(&base, &dispersions, campaign);
-            Some(CsvOut::create(path, &dispersions, &id).map_err(Failure::setup)?)
+            let external = base.config.control.mode == descent_core::control::ControlMode::External;
+            Some(CsvOut::create(path, &dispersions, &id, external).map_err(Failure::setup)?)
         }
         None => None,
     };
@@ -133,6 +153,7 @@ pub fn run(base: Scenario, campaign: &CampaignOptions) -> Result<Outcome, Failur
         .map_err(|e| Failure::setup(anyhow::anyhow!("cannot start the worker threads: {e}")))?;
     let progress = progress_bar(range.end - range.start, campaign.quiet);
     let started = std::time::Instant::now();
+    let laws = WorkerLaws::new(&base, law, campaign.csv.clone(), pool.current_num_threads());
     let results: Vec<RunResult> = pool.install(|| {
         range
             .clone()
@@ -141,7 +162,7 @@ pub fn run(base: Scenario, campaign: &CampaignOptions) -> Result<Outcome, Failur
                 if interrupt::requested() {
                     return None;
                 }
-                let result = run_one(&base, &dispersions, campaign.seed, index);
+                let result = run_one(&base, &dispersions, campaign.seed, index, &laws);
                 let interrupted = result
                     .summary
                     .as_ref()
@@ -156,6 +177,9 @@ pub fn run(base: Scenario, campaign: &CampaignOptions) -> Result<Outcome, Failur
     let interrupted = interrupt::requested();
 
     if let Some(csv) = &mut csv {
+        if let (Some(law), Some((name, version))) = (&mut csv.law, laws.identity()) {
+            *law = [name, version];
+        }
         for result in &results {
             csv.row(result);
         }
@@ -166,7 +190,7 @@ pub fn run(base: Scenario, campaign: &CampaignOptions) -> Result<Outcome, Failur
         print(&report(&base, &dispersions, campaign, &results, jobs, elapsed_s))?;
     }
     if campaign.record_worst > 0 && !interrupted {
-        record_worst(&base, &dispersions, campaign, &results)?;
+        record_worst(&base, &dispersions, campaign, &results, &laws)?;
     }
     if interrupted {
         if !campaign.quiet {
@@ -252,6 +276,7 @@ fn record_worst(
     dispersions: &Dispersions,
     campaign: &CampaignOptions,
     results: &[RunResult],
+    laws: &WorkerLaws,
 ) -> Result<(), Failure> {
     let limits = campaign_id(base, dispersions, campaign).limits;
     let mut worst: Vec<&RunResult> = results.iter().filter(|r| r.summary.is_some()).collect();
@@ -264,7 +289,8 @@ fn record_worst(
             .map_err(|e| Failure::running(anyhow::anyhow!(e)))?;
         let name = format!("{}-run{}", base.config.name, r.draw.run_index);
         let path = default_recording_path(&name, Path::new(RECORDINGS_FOLDER));
-        record_one(scenario, &path)?;
+        let law = laws.get().map_err(|e| Failure::setup(anyhow::anyhow!(e)))?;
+        record_one(scenario, &path, law)?;
         if !campaign.quiet {
             say(&format!("recorded run {} to {}", r.draw.run_index, path.display()));
         }
@@ -273,7 +299,7 @@ fn record_worst(
 }
 
 #[cfg(feature = "rerun")]
-fn record_one(scenario: Scenario, path: &Path) -> Result<(), Failure> {
+fn record_one(scenario: Scenario, path: &Path, law: Option<LawHandle>) -> Result<(), Failure> {
     use descent_record::rerun::{RerunRecorder, RerunTarget};
     let target = RerunTarget {
         path: Some(path.to_path_buf()),
@@ -282,12 +308,13 @@ fn record_one(scenario: Scenario, path: &Path) -> Result<(), Failure> {
         rewindable: false,
     };
     let recorder = RerunRecorder::start(&scenario, &target).map_err(Failure::setup)?;
-    let finished = fly(scenario, vec![Box::new(recorder)], &Interrupt::never());
+    let finished = fly(scenario, vec![Box::new(recorder)], &Interrupt::never(), law)
+        .map_err(|e| Failure::running(anyhow::anyhow!(e)))?;
     finished.output_error.map_or(Ok(()), |e| Err(Failure::running(anyhow::Error::new(e))))
 }
 
 #[cfg(not(feature = "rerun"))]
-fn record_one(_scenario: Scenario, _path: &Path) -> Result<(), Failure> {
+fn record_one(_scenario: Scenario, _path: &Path, _law: Option<LawHandle>) -> Result<(), Failure> {
     Err(Failure::setup(anyhow::anyhow!("this build has no Rerun support (feature `rerun`)")))
 }
 
@@ -299,7 +326,12 @@ struct CsvOut {
     /// `campaign_scenario`, `campaign_seed`, `campaign_runs`: the same in every row and every
     /// shard, so shards still concatenate and `descent summarize` can check they belong together.
     campaign: [String; 3],
+    /// The external law's name and version, in every row of a campaign that flies one.
+    law: Option<[String; 2]>,
 }
+
+/// The columns after the campaign's of a campaign flown by an external law.
+pub const LAW_COLUMNS: [&str; 2] = ["law_name", "law_version"];
 
 /// The columns after the outcomes that name the campaign.
 pub const CAMPAIGN_COLUMNS: [&str; 3] = ["campaign_scenario", "campaign_seed", "campaign_runs"];
@@ -326,7 +358,12 @@ pub const OUTCOMES: [&str; 18] = [
 ];
 
 impl CsvOut {
-    fn create(path: &Path, dispersions: &Dispersions, id: &CampaignId) -> anyhow::Result<Self> {
+    fn create(
+        path: &Path,
+        dispersions: &Dispersions,
+        id: &CampaignId,
+        external_law: bool,
+    ) -> anyhow::Result<Self> {
         let jets: Vec<JetId> = dispersions.jets.keys().copied().collect();
         let mut header: Vec<String> = vec!["run_index".into(), "run_seed".into()];
         header.extend(dispersions.keys.keys().cloned());
@@ -336,10 +373,14 @@ impl CsvOut {
         }
         header.extend(OUTCOMES.iter().map(|s| s.to_string()));
         header.extend(CAMPAIGN_COLUMNS.iter().map(|s| s.to_string()));
+        if external_law {
+            header.extend(LAW_COLUMNS.iter().map(|s| s.to_string()));
+        }
         let table = CsvTable::create(path, header)
             .with_context(|| format!("cannot write CSV to {}", path.display()))?;
         let campaign = [id.argument.clone(), id.seed.to_string(), id.planned_runs.to_string()];
-        Ok(Self { table, keys: dispersions.keys.keys().cloned().collect(), jets, campaign })
+        let law = external_law.then(|| [String::new(), String::new()]);
+        Ok(Self { table, keys: dispersions.keys.keys().cloned().collect(), jets, campaign, law })
     }
 
     fn row(&mut self, r: &RunResult) {
@@ -392,6 +433,7 @@ impl CsvOut {
             }
         }
         fields.extend(self.campaign.iter().cloned());
+        fields.extend(self.law.iter().flatten().cloned());
         self.table.row(&fields);
     }
 

@@ -2,9 +2,12 @@
 //! headless as fast as possible, with a progress bar on a terminal, the outputs asked for,
 //! and the summary at the end.
 
+use std::path::{Path, PathBuf};
+
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 
+use crate::session::law::{self, LawHandle, LawOptions};
 use crate::session::options::OutputOptions;
 use crate::session::outputs::{self, RecordByDefault};
 use crate::session::{Failure, Flight, Interrupt, Outcome, print, say};
@@ -15,24 +18,69 @@ use descent_scenario::Scenario;
 /// Simulated time between two updates of the progress bar.
 const PROGRESS_S: f64 = 0.5;
 
+/// What a headless flight flies with beyond its scenario.
+#[derive(Clone, Debug, Default)]
+pub struct Flying {
+    /// The external law the command line asks for.
+    pub law: LawOptions,
+    /// Where to keep the flight's journal.
+    pub journal: Option<PathBuf>,
+}
+
 /// Flies `scenario` to its end and reports as `output` asks.
-pub fn run(scenario: Scenario, output: &OutputOptions) -> Result<Outcome, Failure> {
-    fly(scenario, output, None)
+pub fn run(scenario: Scenario, output: &OutputOptions, flying: &Flying) -> Result<Outcome, Failure> {
+    fly(scenario, output, Launch::Fresh(flying))
 }
 
-/// `descent replay JOURNAL`: the journal's scenario with its commands at their ticks,
-/// checked against the end the journal recorded.
+/// `descent replay JOURNAL`: the journal's scenario with its commands at their ticks (and
+/// its external law's answers from its tape), checked against the end the journal recorded.
 pub fn replay(scenario: Scenario, replayer: Replayer, output: &OutputOptions) -> Result<Outcome, Failure> {
-    fly(scenario, output, Some(replayer))
+    fly(scenario, output, Launch::Replay(replayer, None))
 }
 
-fn fly(scenario: Scenario, output: &OutputOptions, replayer: Option<Replayer>) -> Result<Outcome, Failure> {
+/// How a headless flight starts.
+pub enum Launch<'a> {
+    Fresh(&'a Flying),
+    /// A journal, with the law to check against its tape (`--verify-law`), if asked.
+    Replay(Replayer, Option<LawHandle>),
+}
+
+pub fn fly(scenario: Scenario, output: &OutputOptions, launch: Launch<'_>) -> Result<Outcome, Failure> {
     let outputs = outputs::open(&scenario, output, RecordByDefault::Yes)?;
     let interrupt = Interrupt::signals();
+    let journal_path = match &launch {
+        Launch::Fresh(flying) => flying.journal.clone(),
+        Launch::Replay(..) => None,
+    };
+    if let Some(path) = &journal_path {
+        check_journal_path(path, &scenario, output, outputs.recording_path.as_deref())?;
+    }
+    let law = match &launch {
+        Launch::Fresh(flying) => {
+            let beside =
+                outputs.recording_path.clone().or_else(|| journal_path.clone()).or(output.csv.clone());
+            law::open(&scenario, &flying.law, beside.as_deref().map(law::log_path), interrupt)?
+        }
+        Launch::Replay(..) => None,
+    };
     let mut flight = Flight::new(scenario, (), outputs.recorders);
-    let expected = replayer.as_ref().and_then(|r| r.expected.clone());
-    if let Some(replayer) = replayer {
-        flight = flight.replaying(replayer);
+    let mut expected = None;
+    match launch {
+        Launch::Replay(replayer, verifying) => {
+            expected = replayer.expected.clone();
+            flight = flight.replaying(replayer);
+            if let Some(law) = verifying {
+                flight = flight.verifying_law(law).map_err(Failure::setup)?;
+            }
+        }
+        Launch::Fresh(_) => {
+            if let Some(law) = law {
+                flight = flight.with_law(law).map_err(Failure::setup)?;
+            }
+        }
+    }
+    if let Some(path) = journal_path {
+        flight = flight.journaled(path, jiff::Timestamp::now().to_string());
     }
     let progress = progress_bar(&flight, output);
     let mut journal_error = None;
@@ -70,6 +118,9 @@ fn fly(scenario: Scenario, output: &OutputOptions, replayer: Option<Replayer>) -
     if let Some(e) = journal_error {
         return Err(Failure::running(anyhow::Error::new(e).context("the journal does not replay")));
     }
+    if let Some(verification) = flight.verification() {
+        return report_verification(&verification, output, &interrupt, summary);
+    }
     // A replay the user stopped (Ctrl-C) is not expected to match.
     if let Some(expected) = expected.filter(|_| !interrupt.requested()) {
         let differences = expected.differences(summary);
@@ -88,6 +139,64 @@ fn fly(scenario: Scenario, output: &OutputOptions, replayer: Option<Replayer>) -
         say(&format!("interrupted at t = {:.3} s; outputs written up to there", summary.end_time_s));
     }
     Ok(outcome)
+}
+
+/// `replay --verify-law`: 0 when every demand matched the journal's, 1 when one differed
+/// (the criteria do not count), 130 when interrupted.
+fn report_verification(
+    verification: &law::Verification,
+    output: &OutputOptions,
+    interrupt: &Interrupt,
+    summary: &descent_core::sim::Summary,
+) -> Result<Outcome, Failure> {
+    if interrupt.requested() {
+        say(&format!(
+            "interrupted at t = {:.3} s, after {} period(s) compared",
+            summary.end_time_s, verification.periods
+        ));
+        return Ok(Outcome::Interrupted);
+    }
+    match &verification.first_difference {
+        Some(difference) => {
+            say(&format!("the law differs from the journal: {difference}"));
+            Ok(Outcome::Criteria { met: false })
+        }
+        None => {
+            if !output.quiet {
+                say(&format!(
+                    "every demand of the law matched the journal's, bit for bit ({} periods)",
+                    verification.periods
+                ));
+            }
+            Ok(Outcome::Done)
+        }
+    }
+}
+
+/// A journal may not overwrite an input of the run or another of its outputs.
+fn check_journal_path(
+    path: &Path,
+    scenario: &Scenario,
+    output: &OutputOptions,
+    recording: Option<&Path>,
+) -> Result<(), Failure> {
+    let same = |other: &Path| {
+        let canonical = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
+        canonical(other) == canonical(path)
+    };
+    let taken = scenario.input_files().iter().any(|f| same(f))
+        || output.csv.as_deref().is_some_and(same)
+        || recording.is_some_and(same);
+    if taken {
+        return Err(Failure::setup(anyhow::anyhow!(
+            "--journal {}: that is an input or another output of the run",
+            path.display()
+        )));
+    }
+    if path.is_dir() {
+        return Err(Failure::setup(anyhow::anyhow!("--journal {}: is a folder", path.display())));
+    }
+    Ok(())
 }
 
 fn progress_bar(flight: &Flight, output: &OutputOptions) -> ProgressBar {

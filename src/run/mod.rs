@@ -9,6 +9,7 @@ pub mod check;
 pub mod compare;
 pub mod compare_models;
 pub mod headless;
+pub mod law_check;
 pub mod report;
 pub mod summarize;
 pub mod sweep;

@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 use anyhow::Context;
 use rayon::prelude::*;
 
+use crate::session::law::{LawOptions, WorkerLaws};
 use crate::session::options::{Range, SweepOptions};
 use crate::session::{Failure, Interrupt, Outcome, interrupt, print, say};
 use descent_core::sim::{EndReason, RunEnd, Summary};
@@ -23,7 +24,7 @@ struct Point {
     outcome: Result<Summary, FlightFailed>,
 }
 
-pub fn run(base: Scenario, options: &SweepOptions) -> Result<Outcome, Failure> {
+pub fn run(base: Scenario, options: &SweepOptions, law: &LawOptions) -> Result<Outcome, Failure> {
     let (ranges, jobs) = (options.ranges.as_slice(), options.jobs);
     if ranges.is_empty() || ranges.len() > 2 {
         return Err(Failure::setup(anyhow::anyhow!("give one or two --set-range KEY=SPEC")));
@@ -68,6 +69,7 @@ pub fn run(base: Scenario, options: &SweepOptions) -> Result<Outcome, Failure> {
         .num_threads(crate::session::options::worker_threads(jobs).map_err(Failure::setup)?)
         .build()
         .map_err(|e| Failure::setup(anyhow::anyhow!("cannot start the worker threads: {e}")))?;
+    let laws = WorkerLaws::new(&base, law, options.csv.clone(), pool.current_num_threads());
     let points: Vec<Point> = pool.install(|| {
         grid.par_iter()
             .zip(scenarios)
@@ -75,13 +77,18 @@ pub fn run(base: Scenario, options: &SweepOptions) -> Result<Outcome, Failure> {
                 if interrupt::requested() {
                     return None;
                 }
-                let summary = super::campaign::fly(scenario, Vec::new(), &Interrupt::signals()).summary;
-                if summary.end_reason == RunEnd::Ended(EndReason::Interrupted) {
-                    return None;
-                }
-                let outcome = match &summary.error {
-                    Some(e) => Err(FlightFailed(e.clone())),
-                    None => Ok(summary),
+                let flown = laws
+                    .get()
+                    .and_then(|law| super::campaign::fly(scenario, Vec::new(), &Interrupt::signals(), law));
+                let outcome = match flown {
+                    Ok(finished) if finished.summary.end_reason == RunEnd::Ended(EndReason::Interrupted) => {
+                        return None;
+                    }
+                    Ok(finished) => match &finished.summary.error {
+                        Some(e) => Err(FlightFailed(e.clone())),
+                        None => Ok(finished.summary),
+                    },
+                    Err(e) => Err(FlightFailed(e)),
                 };
                 Some(Point { values: values.clone(), outcome })
             })

@@ -6,9 +6,12 @@
 //! and at the end closes every output once.
 
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
 
 use super::interrupt::Interrupt;
+use super::law::{LawError, LawHandle, Verification, VerifyPort};
 use crate::session::Sim;
+use descent_core::control::external::TapePort;
 use descent_core::integrate::ticks;
 use descent_core::sim::{
     Command, CommandError, EndReason, Level, LogEntry, Observer, RunEnd, Status, Summary,
@@ -17,6 +20,10 @@ use descent_core::sim::{Expected, Replayer};
 use descent_record::Recorder;
 use descent_scenario::Scenario;
 use descent_scenario::journal::{Journal, JournalError};
+
+/// Why a flight with an external law cannot rewind.
+pub const NO_REWIND_WITH_A_LAW: &str =
+    "a flight with an external law cannot go back: the law would have to fly it again from its start";
 
 /// Simulated time between two looks at the interrupt.
 const CHUNK_S: f64 = 0.05;
@@ -60,6 +67,10 @@ pub struct Flight<V: Observer = ()> {
     /// Problems with the journal file, said once the flight is over.
     notes: Vec<String>,
     rewinds: usize,
+    /// The external law the flight asks, told of the flight's end.
+    law: Option<LawHandle>,
+    /// What checking a law against a replayed journal's tape found (`replay --verify-law`).
+    verification: Option<Arc<Mutex<Verification>>>,
 }
 
 impl<V: Observer> Flight<V> {
@@ -74,11 +85,59 @@ impl<V: Observer> Flight<V> {
             journal: None,
             notes: Vec::new(),
             rewinds: 0,
+            law: None,
+            verification: None,
         }
     }
 
-    /// Replays `replayer`'s commands at their ticks.
+    /// Checks `law` against the replayed journal's tape: the law is asked every period and
+    /// its demand compared with the journal's, which the flight keeps flying.
+    pub fn verifying_law(mut self, law: LawHandle) -> Result<Self, LawError> {
+        let (seed, run_index) = self.initial.case.map_or((0, 0), |c| (c.seed, c.run_index));
+        law.with(|connection| connection.reset(seed, run_index))?;
+        let tape = self.replayer.as_ref().map(|r| r.law_tape.clone()).unwrap_or_default();
+        let verdict = Arc::new(Mutex::new(Verification::default()));
+        self.sim.connect_law(Box::new(VerifyPort::new(law.clone(), tape, verdict.clone())));
+        self.verification = Some(verdict);
+        self.law = Some(law);
+        Ok(self)
+    }
+
+    /// What checking the law against the journal's tape found, if it was checked.
+    pub fn verification(&self) -> Option<Verification> {
+        self.verification
+            .as_ref()
+            .map(|v| v.lock().unwrap_or_else(std::sync::PoisonError::into_inner).clone())
+    }
+
+    /// Flies with the external law `law`, reset for this flight (its campaign seed and run
+    /// index, 0 and 0 for a flight that is no campaign run).
+    pub fn with_law(mut self, law: LawHandle) -> Result<Self, LawError> {
+        let (seed, run_index) = self.initial.case.map_or((0, 0), |c| (c.seed, c.run_index));
+        law.with(|connection| connection.reset(seed, run_index))?;
+        let (names, identity) = law.with(|connection| {
+            (connection.log_names.clone(), format!("{} {}\n", connection.name, connection.version))
+        });
+        for recorder in &mut self.recorders {
+            recorder.law_columns(&names);
+            recorder.attach_document("law", &identity);
+        }
+        self.sim.connect_law(Box::new(law.clone()));
+        self.law = Some(law);
+        Ok(self)
+    }
+
+    /// The external law the flight asks, if it has one.
+    pub fn law(&self) -> Option<&LawHandle> {
+        self.law.as_ref()
+    }
+
+    /// Replays `replayer`'s commands at their ticks, and answers the external law of the
+    /// flight from its tape (no law process is needed).
     pub fn replaying(mut self, replayer: Replayer) -> Self {
+        if !replayer.law_tape.is_empty() {
+            self.sim.connect_law(Box::new(TapePort::new(replayer.law_tape.clone())));
+        }
         self.replayer = Some(replayer);
         self
     }
@@ -170,6 +229,9 @@ impl<V: Observer> Flight<V> {
     /// and from now on holds the final flight's commands. The operator flies on from the
     /// first step end at or after `to_ns`.
     pub fn rewind(&mut self, to_ns: i64, view: V) -> Result<Rewound, JournalError> {
+        if self.law.is_some() {
+            return Err(JournalError::Unavailable(NO_REWIND_WITH_A_LAW.to_string()));
+        }
         let from_ns = self.sim.t_ns();
         let to_ns = to_ns.clamp(0, from_ns);
         let commands: Vec<(i64, Command)> =
@@ -223,6 +285,9 @@ impl<V: Observer> Flight<V> {
     pub fn finish(&mut self) -> Finished {
         self.interrupt();
         let summary = self.sim.summary();
+        if let Some(law) = &self.law {
+            law.with(|connection| connection.end(&summary));
+        }
         if let Some(file) = &mut self.journal {
             file.journal.expected = Some(Expected::of(&summary));
         }
@@ -287,6 +352,7 @@ impl<V: Observer> Flight<V> {
     fn write_journal(&mut self) {
         let Some(file) = &mut self.journal else { return };
         file.journal.record(self.sim.journal());
+        file.journal.record_law_tape(self.sim.law_tape());
         let stopped_at = |reason: EndReason| match self.sim.status() {
             Status::Ended(r) if *r == reason => Some(self.sim.t_ns()),
             _ => None,

@@ -7,18 +7,20 @@
 pub mod debrief;
 pub mod flight;
 pub mod interrupt;
+pub mod law;
 pub mod load;
 pub mod options;
 pub mod outcome;
 pub mod outputs;
 pub mod say;
+pub mod wire;
 
 pub use debrief::Debrief;
 pub use flight::{Finished, Flight};
 pub use interrupt::Interrupt;
 pub use load::{campaign_case, journal_scenario, load_journal, load_scenario};
 pub use outcome::{EXIT_CODES, Failure, Outcome};
-pub use say::{print, say};
+pub use say::{print, say, shown};
 
 /// A flight of a scenario file, of whichever attitude model it names.
 pub type Sim = descent_core::sim::AnySim<descent_scenario::Scenario>;

@@ -24,3 +24,22 @@ pub fn print(text: &str) -> Result<(), Failure> {
         Err(e) => Err(Failure::running(anyhow::Error::new(e).context("writing to stdout"))),
     }
 }
+
+/// How much of a peer's or a file's text a message quotes.
+pub const SHOWN_CHARS: usize = 80;
+
+/// Text from outside (a peer's message, a name it gave) as a message may show it: control
+/// characters escaped, at most [`SHOWN_CHARS`] characters, `…` when cut.
+pub fn shown(text: &str) -> String {
+    let escaped: String = text
+        .chars()
+        .flat_map(|c| if c.is_control() { c.escape_debug().collect::<Vec<_>>() } else { vec![c] })
+        .collect();
+    if escaped.chars().count() > SHOWN_CHARS {
+        let mut cut: String = escaped.chars().take(SHOWN_CHARS).collect();
+        cut.push('…');
+        cut
+    } else {
+        escaped
+    }
+}

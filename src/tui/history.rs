@@ -114,6 +114,10 @@ pub struct History {
     pub latest: Option<Sample>,
     /// Tick of the last history point (spacing is measured on the integer clock).
     last_point_ns: Option<i64>,
+    /// What the external law logged at its last answer.
+    pub law_log: Vec<(String, f64)>,
+    /// The external law's faults so far (a warning in the log tells each).
+    pub law_faults: usize,
 }
 
 impl Default for History {
@@ -125,6 +129,8 @@ impl Default for History {
             ticks: Ring::new(MARKS),
             latest: None,
             last_point_ns: None,
+            law_log: Vec::new(),
+            law_faults: 0,
         }
     }
 }
@@ -141,6 +147,10 @@ impl History {
 }
 
 impl Observer for History {
+    fn law(&mut self, _t_ns: i64, reply: &descent_core::control::external::LawReply) {
+        self.law_log.clone_from(&reply.log);
+    }
+
     fn sample(&mut self, sample: &Sample) {
         self.latest = Some(*sample);
         let time_s = sample.time_s();
@@ -171,6 +181,9 @@ impl Observer for History {
     }
 
     fn log(&mut self, entry: &LogEntry) {
+        if entry.text.contains("the external law failed") {
+            self.law_faults += 1;
+        }
         self.note(seconds(entry.t_ns), entry.level, entry.text.clone());
     }
 

@@ -22,6 +22,7 @@ use std::time::{Duration, Instant};
 use ratatui::DefaultTerminal;
 use ratatui::crossterm::event::Event;
 
+use crate::session::law::{self as session_law, LawHandle, LawOptions};
 use crate::session::options::{ConsoleOptions, OutputOptions};
 use crate::session::outputs::{self, RecordByDefault};
 use crate::session::{Debrief, Failure, Flight, Interrupt, Outcome, interrupt, journal_scenario, print, say};
@@ -45,9 +46,24 @@ pub fn run(
     replayer: Option<Replayer>,
     output: &OutputOptions,
     options: ConsoleOptions,
+    law: &LawOptions,
 ) -> Result<Outcome, Failure> {
     interrupt::install();
-    let mut console = Console::new(scenario, output.clone(), replayer, options)?;
+    // The law is started before the terminal is taken, so its errors print as they are; its
+    // stderr goes to a file (the console owns the terminal).
+    let law = match replayer {
+        Some(_) => None,
+        None => {
+            let log =
+                outputs::default_recording_path(&scenario.config.name, Path::new(outputs::RECORDINGS_FOLDER))
+                    .with_extension("law.log");
+            if let Some(folder) = log.parent() {
+                let _made = std::fs::create_dir_all(folder);
+            }
+            session_law::open(&scenario, law, Some(log), Interrupt::signals())?
+        }
+    };
+    let mut console = Console::new(scenario, output.clone(), replayer, options, law)?;
     let mut terminal =
         ratatui::try_init().map_err(|e| Failure::setup(anyhow::anyhow!("cannot open the console: {e}")))?;
     let result = console.run(&mut terminal);
@@ -72,6 +88,17 @@ pub fn run(
         say(note);
     }
     Outcome::of_run(console.current.flight.sim().status(), &summary)
+}
+
+/// The external law as the header of the readouts names it: name, version, last round trip.
+fn law_label(law: &LawHandle) -> String {
+    law.with(|c| {
+        let rtt = c
+            .round_trips
+            .last()
+            .map_or_else(|| "-".to_string(), |d| format!("{:.2} ms", d.as_secs_f64() * 1e3));
+        format!("law {} {} rtt {rtt}", c.name, c.version)
+    })
 }
 
 /// One flight in the console: the flight driver with the console's history as its view,
@@ -119,6 +146,7 @@ impl ConsoleFlight {
         replayer: Option<Replayer>,
         first_note: Option<&str>,
         options: ConsoleOptions,
+        law: Option<LawHandle>,
     ) -> Result<Self, Failure> {
         let faults = options.briefing;
         let shown =
@@ -152,6 +180,9 @@ impl ConsoleFlight {
             .journaled(journal_path, jiff::Timestamp::now().to_string());
         if let Some(replayer) = replayer {
             flight = flight.replaying(replayer);
+        }
+        if let Some(law) = law {
+            flight = flight.with_law(law).map_err(Failure::setup)?;
         }
         let replay_expected = flight.is_replaying().then(|| flight.expected().cloned());
         let mut current = Self {
@@ -234,6 +265,8 @@ struct Console {
     options: ConsoleOptions,
     /// Worked out once, when a flight that has one ends (a drill, a campaign case).
     debrief: Option<Debrief>,
+    /// The external law, reset for every flight (a restart) of the console.
+    law: Option<LawHandle>,
 }
 
 impl Console {
@@ -242,9 +275,10 @@ impl Console {
         output: OutputOptions,
         replayer: Option<Replayer>,
         options: ConsoleOptions,
+        law: Option<LawHandle>,
     ) -> Result<Self, Failure> {
         let replaying = replayer.is_some();
-        let current = ConsoleFlight::start(scenario, &output, replayer, None, options)?;
+        let current = ConsoleFlight::start(scenario, &output, replayer, None, options, law.clone())?;
         let clock = Instant::now();
         let completions = current.flight.sim().scenario().settable_keys();
         let app = App { replaying, completions, ..App::default() };
@@ -261,6 +295,7 @@ impl Console {
             finished_notes: Vec::new(),
             options,
             debrief: None,
+            law,
         })
     }
 
@@ -475,7 +510,8 @@ impl Console {
         if let Some(path) = &output.recording.record {
             output.recording.record = Some(next_free(path));
         }
-        match ConsoleFlight::start(initial, &output, None, Some("restarted"), self.options) {
+        match ConsoleFlight::start(initial, &output, None, Some("restarted"), self.options, self.law.clone())
+        {
             Ok(current) => {
                 self.current = current;
                 self.debrief = None;
@@ -529,6 +565,7 @@ impl Console {
             pace: Pace { warp, reading: self.meter.reading(self.pacer.warp(), self.pacer.paused()) },
             theme: self.theme,
             debrief: self.debrief.as_ref(),
+            law: self.current.flight.law().map(law_label),
         }
     }
 

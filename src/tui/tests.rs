@@ -35,8 +35,16 @@ fn render(
 ) -> Terminal<TestBackend> {
     let mut terminal = Terminal::new(TestBackend::new(width, height)).unwrap();
     let pace = Pace { warp: "x10".into(), reading: super::pacer::PaceReading::Margin(42.0) };
-    let screen =
-        Screen { app, sim, flight, recording: "recordings/bakry2022-TEST.rrd", pace, theme, debrief: None };
+    let screen = Screen {
+        app,
+        sim,
+        flight,
+        recording: "recordings/bakry2022-TEST.rrd",
+        pace,
+        theme,
+        debrief: None,
+        law: None,
+    };
     terminal.draw(|frame| view::draw(frame, &screen)).unwrap();
     terminal
 }

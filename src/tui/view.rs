@@ -72,6 +72,8 @@ pub struct Screen<'a> {
     pub theme: Theme,
     /// The flight against the law alone, once a drill or a campaign case has ended.
     pub debrief: Option<&'a crate::session::Debrief>,
+    /// The external law (name, version, last round trip), when one flies.
+    pub law: Option<String>,
 }
 
 pub fn draw(frame: &mut Frame, screen: &Screen) {
@@ -513,6 +515,19 @@ fn draw_readouts(frame: &mut Frame, area: Rect, s: &Screen) {
             Line::from(flag),
         ]
     };
+    let mut lines = lines;
+    if let Some(label) = &s.law {
+        // The external law's line takes the phase rate's: without known gains there is no
+        // eps*K to compare it with.
+        let logged: Vec<String> =
+            s.flight.law_log.iter().map(|(name, value)| format!("{name} {value:.3}")).collect();
+        let text = if logged.is_empty() { label.clone() } else { format!("{label} | {}", logged.join(" ")) };
+        let faulted = s.flight.law_faults > 0;
+        lines[3] = Line::from(Span::styled(
+            text,
+            if faulted { s.theme.fg(Color::Yellow) } else { Style::default() },
+        ));
+    }
     frame.render_widget(Paragraph::new(lines).block(Block::bordered().title("readouts")), area);
 }
 

@@ -54,6 +54,10 @@ pub trait Recorder: Observer {
     /// does (the Rerun recording); the default keeps everything as it was written.
     fn rewind(&mut self, _number: usize, _from_ns: i64, _to_ns: i64) {}
 
+    /// The external law said it logs these values (its hello): an output with columns gives
+    /// them columns, called before the flight's first sample.
+    fn law_columns(&mut self, _names: &[String]) {}
+
     /// Writes what is buffered and closes the output; called once, after the run.
     fn finish(&mut self, summary: &Summary) -> std::io::Result<()>;
 

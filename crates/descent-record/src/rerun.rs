@@ -74,6 +74,9 @@ pub struct RerunRecorder {
     last_flush: std::time::Instant,
     /// Where the file goes, for messages.
     pub path: Option<PathBuf>,
+    /// What the external law logged, by name: its ticks and values (sent at the end under
+    /// `/law/<name>`; a flight with an external law is never rewound).
+    law: std::collections::BTreeMap<String, (Vec<i64>, Vec<f64>)>,
 }
 
 impl RerunRecorder {
@@ -105,6 +108,7 @@ impl RerunRecorder {
             error: None,
             last_flush: std::time::Instant::now(),
             path: target.path.clone(),
+            law: std::collections::BTreeMap::new(),
         })
     }
 
@@ -334,6 +338,41 @@ impl Observer for RerunRecorder {
             self.mark(t_ns, command);
         }
     }
+
+    fn law(&mut self, t_ns: i64, reply: &descent_core::control::external::LawReply) {
+        for (name, value) in &reply.log {
+            let (times, values) = self.law.entry(name.clone()).or_default();
+            times.push(t_ns);
+            values.push(*value);
+        }
+    }
+}
+
+impl RerunRecorder {
+    /// The external law's logged values as series under `/law/<name>`.
+    fn send_law_series(&mut self) {
+        let law = std::mem::take(&mut self.law);
+        let mut columns = Vec::new();
+        for (name, (times, values)) in &law {
+            let scalars = rerun::Scalars::new(values.iter().copied());
+            match scalars.columns_of_unit_batches() {
+                Ok(components) => columns.push(super::columns::Columns {
+                    path: format!("/law/{name}"),
+                    times: vec![super::columns::duration_column(times)],
+                    components: components.collect(),
+                }),
+                Err(e) => {
+                    self.error.get_or_insert(e.to_string());
+                }
+            }
+        }
+        for output in &self.outputs {
+            let sent = output.send(&columns);
+            if let Err(e) = sent {
+                self.error.get_or_insert(e.to_string());
+            }
+        }
+    }
 }
 
 impl Recorder for RerunRecorder {
@@ -369,6 +408,7 @@ impl Recorder for RerunRecorder {
     fn finish(&mut self, summary: &Summary) -> std::io::Result<()> {
         self.await_rewrite();
         self.send_pending();
+        self.send_law_series();
         for output in std::mem::take(&mut self.outputs) {
             let logged = statics::log_summary(&output.rec, summary);
             self.keep_error(logged);

@@ -35,6 +35,13 @@ impl CsvTable {
         Ok(Self { out, path: path.to_path_buf(), error: None })
     }
 
+    /// Creates `path` (and its folder) with no header yet (the first row is the header).
+    pub fn create_without_header(path: &Path) -> std::io::Result<Self> {
+        let file = super::create_file(path)?;
+        let out = csv::WriterBuilder::new().terminator(csv::Terminator::Any(b'\n')).from_writer(file);
+        Ok(Self { out, path: path.to_path_buf(), error: None })
+    }
+
     /// Appends one row (after an error, rows are dropped: the error is reported by `finish`).
     pub fn row<I, T>(&mut self, cells: I)
     where

@@ -5,7 +5,9 @@
 use serde::{Deserialize, Serialize};
 
 use crate::{KeyPath, Override, Scenario, ScenarioError, Source};
+use descent_core::control::external::{LawReply, TapeEntry};
 use descent_core::control::{ControlMode, JetFault, JetId};
+use descent_core::control::{Demand, Signals, Torque};
 use descent_core::sim::{Command, EndReason, Expected, JournalEntry, ReplayError, Replayer};
 
 /// Version of the journal format.
@@ -45,6 +47,102 @@ pub struct Journal {
     pub expected: Option<Expected>,
     #[serde(default, rename = "command")]
     pub commands: Vec<JournalLine>,
+    /// Every answer of the flight's external law, period by period (its tape), so a replay
+    /// flies the flight again without the law.
+    #[serde(default, rename = "law", skip_serializing_if = "Vec::is_empty")]
+    pub law_tape: Vec<LawLine>,
+}
+
+/// One period of the external law: its demand (the paper's signals or torques) and the
+/// values it logged, or the fault.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LawLine {
+    pub seq: u64,
+    pub t_ns: i64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub u_omega: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub u_alpha: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torque_roll_n_m: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torque_transverse_n_m: Option<f64>,
+    /// The names of the logged values and, in the same order, the values.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub log_names: Vec<String>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub log_values: Vec<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fault: Option<String>,
+}
+
+impl LawLine {
+    pub fn of(entry: &TapeEntry) -> Self {
+        let mut line = LawLine {
+            seq: entry.seq,
+            t_ns: entry.t_ns,
+            u_omega: None,
+            u_alpha: None,
+            torque_roll_n_m: None,
+            torque_transverse_n_m: None,
+            log_names: Vec::new(),
+            log_values: Vec::new(),
+            fault: None,
+        };
+        match &entry.answer {
+            Ok(reply) => {
+                match reply.demand {
+                    Demand::Signals(u) => (line.u_omega, line.u_alpha) = (Some(u.u_omega), Some(u.u_alpha)),
+                    Demand::Torque(m) => {
+                        (line.torque_roll_n_m, line.torque_transverse_n_m) =
+                            (Some(m.roll_n_m), Some(m.transverse_n_m))
+                    }
+                }
+                (line.log_names, line.log_values) = reply.log.iter().cloned().unzip();
+            }
+            Err(fault) => line.fault = Some(fault.clone()),
+        }
+        line
+    }
+
+    /// The tape entry this line stands for.
+    pub fn to_entry(&self) -> Result<TapeEntry, LineError> {
+        let answer = match (
+            &self.fault,
+            self.u_omega,
+            self.u_alpha,
+            self.torque_roll_n_m,
+            self.torque_transverse_n_m,
+        ) {
+            (Some(fault), None, None, None, None) => Err(fault.clone()),
+            (None, Some(u_omega), Some(u_alpha), None, None) => {
+                Ok(Demand::Signals(Signals { u_omega, u_alpha }))
+            }
+            (None, None, None, Some(roll_n_m), Some(transverse_n_m)) => {
+                Ok(Demand::Torque(Torque { roll_n_m, transverse_n_m }))
+            }
+            _ => {
+                return Err(LineError(format!(
+                    "law period {}: give u_omega and u_alpha, or torque_roll_n_m and torque_transverse_n_m, or a fault",
+                    self.seq
+                )));
+            }
+        };
+        if self.log_names.len() != self.log_values.len() {
+            return Err(LineError(format!(
+                "law period {}: log_names and log_values differ in length",
+                self.seq
+            )));
+        }
+        let log: Vec<(String, f64)> =
+            self.log_names.iter().cloned().zip(self.log_values.iter().copied()).collect();
+        Ok(TapeEntry {
+            seq: self.seq,
+            t_ns: self.t_ns,
+            answer: answer.map(|demand| LawReply { demand, log }),
+        })
+    }
 }
 
 /// A rewind: at `from_ns` the operator went back to `to_ns`; the commands after `to_ns`
@@ -149,6 +247,9 @@ pub enum JournalError {
     Command { index: usize, t_ns: i64, message: String },
     #[error("the journal's scenario: {0}")]
     Scenario(#[from] ScenarioError),
+    /// What the flight cannot do with its journal (a rewind with an external law).
+    #[error("{0}")]
+    Unavailable(String),
 }
 
 impl JournalCommand {
@@ -193,6 +294,7 @@ impl Journal {
             campaign: scenario.case.map(|c| CampaignRun { seed: c.seed, run_index: c.run_index }),
             expected: None,
             commands: Vec::new(),
+            law_tape: Vec::new(),
         }
     }
 
@@ -202,6 +304,11 @@ impl Journal {
             .iter()
             .map(|e| JournalLine { t_ns: e.t_ns, action: JournalCommand::from(&e.command) })
             .collect();
+    }
+
+    /// Takes over the tape of a simulation's external law.
+    pub fn record_law_tape(&mut self, tape: &[TapeEntry]) {
+        self.law_tape = tape.iter().map(LawLine::of).collect();
     }
 
     pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
@@ -264,7 +371,19 @@ impl Journal {
             .quit_at_ns
             .map(|t| (t, EndReason::Quit))
             .or(self.interrupted_at_ns.map(|t| (t, EndReason::Interrupted)));
-        Ok(Replayer::new(self.parsed_commands()?, stop, self.expected.clone()))
+        let tape = self
+            .law_tape
+            .iter()
+            .enumerate()
+            .map(|(index, line)| {
+                line.to_entry().map_err(|e| JournalError::Command {
+                    index,
+                    t_ns: line.t_ns,
+                    message: e.to_string(),
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Replayer::new(self.parsed_commands()?, stop, self.expected.clone()).with_law_tape(tape))
     }
 }
 

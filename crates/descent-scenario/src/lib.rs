@@ -27,4 +27,4 @@ pub use error::{Location, NotAllowed, Problem, ScenarioError, TableReadError};
 pub use events::{Briefing, HIDDEN_DRAWN_FAULTS, HIDDEN_FAULT};
 pub use load::{INPUT_LIMIT_BYTES, from_source, load, read_input, resolve_argument};
 
-pub use scenario::{CampaignCase, Origin, Override, Scenario, Source, raw_value, set_value};
+pub use scenario::{CampaignCase, ExternalLawKeys, Origin, Override, Scenario, Source, raw_value, set_value};

@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use descent_core::control::external::FaultPolicy;
 use descent_core::control::{ControlMode, ThrusterMode};
 use descent_core::integrate::Method;
 use descent_core::motion::AttitudeModelKind;
@@ -122,6 +123,36 @@ pub struct RawControl {
     /// The laws' own keys (the Bellman weights, `[control.deadband]`…) are read by
     /// `scenario::laws` from each law's declared parameters.
     pub period_s: f64,
+    /// `[control.external]`: how to reach an external law (`law = "external"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub external: Option<RawExternal>,
+}
+
+/// `[control.external]`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawExternal {
+    /// The command that starts the law (split as a shell would; run from the scenario's folder).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub exec: Option<String>,
+    /// `unix:PATH` or `tcp:127.0.0.1:PORT` of a law already running.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub connect: Option<String>,
+    #[serde(default)]
+    pub fault: FaultPolicy,
+    /// The longest wait for an answer (s).
+    #[serde(default = "default_law_timeout")]
+    pub timeout_s: f64,
+    /// The longest wait for the law's hello (s).
+    #[serde(default = "default_law_start_timeout")]
+    pub start_timeout_s: f64,
+}
+
+fn default_law_timeout() -> f64 {
+    2.0
+}
+fn default_law_start_timeout() -> f64 {
+    10.0
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]

@@ -79,6 +79,8 @@ impl Override {
 pub struct Scenario {
     /// Every value in range, times in nanosecond ticks: what the engine flies.
     pub config: Config,
+    /// `[control.external]`: how to reach an external law, if the scenario says.
+    pub external: ExternalLawKeys,
     pub description: String,
     /// The `[dispersions]` table, for campaigns.
     pub dispersions: Option<toml::Table>,
@@ -91,6 +93,22 @@ pub struct Scenario {
     /// The campaign run this scenario is (`descent sim/run --seed S --run-index K`), if any.
     pub case: Option<CampaignCase>,
     pub(crate) table: Option<Arc<AtmosphereTable>>,
+}
+
+/// `[control.external]` as checked: the command or the address of the law, and how long to
+/// wait for it. The drivers reach the law; the engine only asks it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExternalLawKeys {
+    pub exec: Option<String>,
+    pub connect: Option<String>,
+    pub timeout_s: f64,
+    pub start_timeout_s: f64,
+}
+
+impl Default for ExternalLawKeys {
+    fn default() -> Self {
+        Self { exec: None, connect: None, timeout_s: 2.0, start_timeout_s: 10.0 }
+    }
 }
 
 /// The value of `path` in the scenario, defaults included (a key left out of the file
@@ -114,6 +132,10 @@ fn collect_leaves(prefix: &str, table: &toml::Table, keys: &mut Vec<String>) {
         }
     }
 }
+
+/// The table of `[control]` that cannot change once a run has started: the law a flight
+/// started with is the one it talks to.
+pub(crate) const FROZEN_CONTROL_TABLE: &str = "control.external";
 
 /// Sections whose keys cannot change once a run has started.
 pub(crate) const FROZEN_SECTIONS: [&str; 6] =
@@ -143,7 +165,10 @@ impl Scenario {
         if let Some(toml::Value::Table(full)) = raw.and_then(|r| toml::Value::try_from(&r).ok()) {
             collect_leaves("", &full, &mut keys);
         }
-        keys.retain(|k| !FROZEN_SECTIONS.contains(&k.split('.').next().unwrap_or_default()));
+        keys.retain(|k| {
+            !FROZEN_SECTIONS.contains(&k.split('.').next().unwrap_or_default())
+                && !k.starts_with(FROZEN_CONTROL_TABLE)
+        });
         keys.extend(super::laws::parameter_keys().into_iter().map(String::from));
         keys.sort();
         keys.dedup();

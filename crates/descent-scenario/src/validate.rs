@@ -7,7 +7,7 @@ use super::checker::Checker;
 use super::doc;
 use super::error::{NotAllowed, TableReadError, cap_echo};
 use super::raw::{AtmosphereModel, EventKind, RawScenario};
-use super::{Location, Override, Problem, Scenario, ScenarioError, Source};
+use super::{ExternalLawKeys, Location, Override, Problem, Scenario, ScenarioError, Source};
 use descent_core::config::{Config, Criteria, EndConfig, Event, EventAction};
 use descent_core::config::{KeyPath, Segment};
 use descent_core::control::{ControlConfig, JetPair, Thrusters};
@@ -32,7 +32,14 @@ impl Scenario {
     /// The same scenario with one more value set, as a `set` event or the operator does
     /// during a run. Entry state, atmosphere, events and metadata are frozen.
     pub fn with_value(&self, key: &KeyPath, value: toml::Value) -> Result<Self, ScenarioError> {
-        if let Some(section) = key.section().filter(|s| super::scenario::FROZEN_SECTIONS.contains(s)) {
+        let frozen =
+            key.section().filter(|s| super::scenario::FROZEN_SECTIONS.contains(s)).map(str::to_string);
+        let frozen = frozen.or_else(|| {
+            let text = key.to_string();
+            let table = super::scenario::FROZEN_CONTROL_TABLE;
+            (text == table || text.starts_with(&format!("{table}."))).then(|| table.to_string())
+        });
+        if let Some(section) = frozen {
             return Err(ScenarioError::Invalid {
                 origin: self.source.label(),
                 problems: vec![Problem {
@@ -293,16 +300,26 @@ fn check(
 
     let atmosphere = check_atmosphere(raw, table.clone(), entry.altitude_m, end.parachute_altitude_m, c)?;
 
+    let external = check_external(raw, c);
     let control = ControlConfig {
         mode: raw.control.law,
         law_values: super::laws::check(&doc, c),
         period_ns: c.duration_ns("control", "period_s", raw.control.period_s),
+        law_fault: raw.control.external.as_ref().map(|e| e.fault).unwrap_or_default(),
     };
     if control.mode == descent_core::control::ControlMode::Manual {
         let laws: Vec<&str> = descent_core::control::LawKind::ALL.iter().map(|k| k.name()).collect();
         c.problem(
             &key("control.law"),
-            format!("must be one of {}, off (manual control is for the console)", laws.join(", ")),
+            format!("must be one of {}, off, external (manual control is for the console)", laws.join(", ")),
+        );
+    }
+    if control.mode == descent_core::control::ControlMode::External
+        && raw.thrusters.mode == ThrusterMode::Ideal
+    {
+        c.problem(
+            &key("control.law"),
+            "an external law needs thrusters.mode = \"pulse\": ideal jets would ask it at every right-hand-side evaluation",
         );
     }
 
@@ -363,6 +380,7 @@ fn check(
     };
     Some(Scenario {
         config,
+        external,
         description: raw.scenario.description.clone(),
         dispersions: raw.dispersions.clone(),
         source,
@@ -372,6 +390,26 @@ fn check(
         case: None,
         table,
     })
+}
+
+/// `[control.external]`: at most one way to reach the law, and timeouts in (0, 1e6] s.
+fn check_external(raw: &RawScenario, c: &mut Checker) -> ExternalLawKeys {
+    let Some(e) = &raw.control.external else { return ExternalLawKeys::default() };
+    if e.exec.is_some() && e.connect.is_some() {
+        c.problem(&key("control.external.connect"), "give `exec` or `connect`, not both");
+    }
+    if e.exec.as_deref().is_some_and(|s| s.trim().is_empty()) {
+        c.problem(&key("control.external.exec"), "the command is empty");
+    }
+    let timeout = |c: &mut Checker, name: &str, value: f64| {
+        c.require("control.external", name, value, value > 0.0 && value <= 1e6, "within (0, 1e6] s")
+    };
+    ExternalLawKeys {
+        exec: e.exec.clone(),
+        connect: e.connect.clone(),
+        timeout_s: timeout(c, "timeout_s", e.timeout_s),
+        start_timeout_s: timeout(c, "start_timeout_s", e.start_timeout_s),
+    }
 }
 
 /// The fastest entry a scenario may give (m/s).

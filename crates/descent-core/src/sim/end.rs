@@ -73,7 +73,11 @@ impl RunEnd {
 
     /// Every way a run can stand.
     pub fn all() -> impl Iterator<Item = RunEnd> {
-        EndReason::ALL.into_iter().map(RunEnd::Ended).chain([RunEnd::Failed, RunEnd::LawFault, RunEnd::Running])
+        EndReason::ALL.into_iter().map(RunEnd::Ended).chain([
+            RunEnd::Failed,
+            RunEnd::LawFault,
+            RunEnd::Running,
+        ])
     }
 
     /// The end named `name` (as [`RunEnd::name`] spells it).

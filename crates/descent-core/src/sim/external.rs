@@ -69,7 +69,11 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
                 false
             }
             Err(LawFault::Failed(reason)) => {
-                self.law.tape.push(TapeEntry { seq: request.seq, t_ns: request.t_ns, answer: Err(reason.clone()) });
+                self.law.tape.push(TapeEntry {
+                    seq: request.seq,
+                    t_ns: request.t_ns,
+                    answer: Err(reason.clone()),
+                });
                 self.on_law_fault(reason, observer)
             }
         }
@@ -87,7 +91,9 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             FaultPolicy::Hold => {
                 self.law.holding = true;
                 self.law.port = None;
-                let text = format!("caution: the external law failed ({reason}): its last demand holds for the rest of the flight");
+                let text = format!(
+                    "caution: the external law failed ({reason}): its last demand holds for the rest of the flight"
+                );
                 self.log(observer, Level::Warning, text);
                 self.commanded = self.law.last_demand;
                 true

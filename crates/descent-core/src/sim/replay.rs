@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{AnySim, Command, EndReason, Observer, RunEnd, Summary};
 use crate::config::Reconfigurable;
+use crate::control::external::TapeEntry;
 
 /// The end of the flown flight, to the bit: what a replay must reproduce.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -80,6 +81,8 @@ pub struct Replayer {
     stop: Option<(i64, EndReason)>,
     /// The flown flight's end, if the journal recorded it.
     pub expected: Option<Expected>,
+    /// What the flight's external law answered, period by period (empty without one).
+    pub law_tape: Vec<TapeEntry>,
 }
 
 impl Replayer {
@@ -90,7 +93,13 @@ impl Replayer {
         stop: Option<(i64, EndReason)>,
         expected: Option<Expected>,
     ) -> Self {
-        Self { commands, next: 0, stop, expected }
+        Self { commands, next: 0, stop, expected, law_tape: Vec::new() }
+    }
+
+    /// The same, answering the flight's external law from `tape`.
+    pub fn with_law_tape(mut self, tape: Vec<TapeEntry>) -> Self {
+        self.law_tape = tape;
+        self
     }
 
     /// The tick of the next command (or of the recorded early stop), if any remains.
@@ -101,7 +110,7 @@ impl Replayer {
     /// A replayer of `commands` and no early stop (a rewind re-flies the flight up to
     /// where it goes back to with the commands it keeps).
     pub fn first(commands: &[(i64, Command)]) -> Self {
-        Self { commands: commands.to_vec(), next: 0, stop: None, expected: None }
+        Self { commands: commands.to_vec(), next: 0, stop: None, expected: None, law_tape: Vec::new() }
     }
 
     /// Whether every command has been applied.
