@@ -408,3 +408,44 @@ fn a_campaign_case_shows_its_drawn_values_in_the_log() {
     pane.keys(&["q", "q"]);
     wait_for_file(&dir.path().join("exit.txt"));
 }
+
+/// The console flown by the external Python law at x1 and at x100: lockstep with the law,
+/// whatever the warp, so both flights end the same; the readouts name the law.
+#[test]
+fn an_external_law_flies_the_same_flight_at_x1_and_at_x100() {
+    if !tmux_available() {
+        return;
+    }
+    let law = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/laws/bellman.py");
+    let mut ends = Vec::new();
+    for (name, presses) in [("x1", 0), ("x100", 2)] {
+        let dir = tempfile::tempdir().unwrap();
+        let args = format!("bakry2022 --set end.max_time_s=6 --law-exec 'python3 {}'", law.display());
+        let pane = Pane::start(
+            &format!("descent-law-{name}-{}", std::process::id()),
+            dir.path(),
+            120,
+            40,
+            &console_command(dir.path(), &args),
+        );
+        let screen = pane.wait_for("the console with its law", |s| s.contains("RUNNING"));
+        for _ in 0..presses {
+            pane.keys(&["+"]);
+        }
+        let screen = if screen.contains("law bellman.py 1") {
+            screen
+        } else {
+            pane.wait_for("the law in the readouts", |s| s.contains("law bellman.py 1"))
+        };
+        assert!(screen.contains("law bellman.py 1"), "{screen}");
+        pane.wait_for("the end of the flight", |s| s.contains("ENDED"));
+        pane.keys(&["q"]);
+        assert_eq!(wait_for_file(&dir.path().join("exit.txt")).trim(), "1", "a time limit misses the criteria");
+        let journal = std::fs::read_to_string(dir.path().join("run.journal.toml")).unwrap();
+        let expected = journal.split("[expected]").nth(1).unwrap_or_default().split("[[").next().unwrap_or_default().to_string();
+        assert!(expected.contains("alpha_end_rad"), "{journal}");
+        assert_eq!(journal.matches("[[law]]").count(), 24, "one tape line per period of 6 s");
+        ends.push(expected);
+    }
+    assert_eq!(ends[0], ends[1], "the same end at x1 and x100");
+}

@@ -364,7 +364,8 @@ impl LawConnection {
     /// One period: the request, and the law's demand.
     pub fn step(&mut self, request: &LawRequest) -> Result<LawReply, LawFault> {
         let answer = self.ask(request);
-        if matches!(answer, Err(LawFault::Failed(_))) {
+        // A law that failed, or that was cut off mid-question, is not spoken to again.
+        if answer.is_err() {
             self.faulted = true;
         }
         answer

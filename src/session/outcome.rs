@@ -9,7 +9,7 @@ Exit codes:
   1    run completed, criteria not met (including ending at the ground or the time limit,
        and an operator's quit of the console before deploy)
   2    something was wrong before the run started (usage, scenario, an unwritable output path)
-  3    the run failed while running (divergence, I/O)
+  3    the run failed while running (divergence, I/O, a fault of an external law under abort)
   130  interrupted (Ctrl-C / SIGINT / SIGTERM / SIGHUP / SIGQUIT)";
 
 /// How a command ended, for the exit code.
