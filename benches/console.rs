@@ -43,6 +43,7 @@ fn frame_benchmarks(c: &mut Criterion) {
                     },
                     theme: Theme { color: true },
                     debrief: None,
+                    law: None,
                 };
                 terminal.draw(|frame| view::draw(frame, black_box(&screen))).unwrap();
             })

@@ -158,7 +158,7 @@ fn ctrl_c_keeps_the_finished_runs_and_prints_the_summary_so_far() {
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("interrupted.csv");
     let child = std::process::Command::new(assert_cmd::cargo::cargo_bin("descent"))
-        .args(["mc", "bakry2022-dispersed", "--runs", "400", "--seed", "1", "--jobs", "2", "--csv"])
+        .args(["mc", "bakry2022-dispersed", "--runs", "100000", "--seed", "1", "--jobs", "2", "--csv"])
         .arg(&csv)
         .args(["--set", "end.max_time_s=40"])
         .current_dir(dir.path())
@@ -166,7 +166,7 @@ fn ctrl_c_keeps_the_finished_runs_and_prints_the_summary_so_far() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    // Let some runs finish first.
+    // Let some runs finish first; 100 000 runs cannot all finish in 3 s (400 once did on CI).
     let start = std::time::Instant::now();
     while start.elapsed() < std::time::Duration::from_secs(3) {
         std::thread::sleep(std::time::Duration::from_millis(100));
@@ -185,10 +185,10 @@ fn ctrl_c_keeps_the_finished_runs_and_prints_the_summary_so_far() {
     let text = std::fs::read_to_string(&csv).unwrap();
     let rows: Vec<u64> =
         text.lines().skip(1).map(|l| l.split(',').next().unwrap().parse().unwrap()).collect();
-    assert!(!rows.is_empty() && rows.len() < 400, "{} rows", rows.len());
+    assert!(!rows.is_empty() && rows.len() < 100_000, "{} rows", rows.len());
     assert!(rows.windows(2).all(|w| w[0] < w[1]), "sorted by run index");
     assert!(text.ends_with('\n'));
-    assert!(stdout.contains(&format!("{} of 400 runs", rows.len())), "{stdout}");
+    assert!(stdout.contains(&format!("{} of 100000 runs", rows.len())), "{stdout}");
 }
 
 #[test]

@@ -440,9 +440,20 @@ fn an_external_law_flies_the_same_flight_at_x1_and_at_x100() {
         assert!(screen.contains("law bellman.py 1"), "{screen}");
         pane.wait_for("the end of the flight", |s| s.contains("ENDED"));
         pane.keys(&["q"]);
-        assert_eq!(wait_for_file(&dir.path().join("exit.txt")).trim(), "1", "a time limit misses the criteria");
+        assert_eq!(
+            wait_for_file(&dir.path().join("exit.txt")).trim(),
+            "1",
+            "a time limit misses the criteria"
+        );
         let journal = std::fs::read_to_string(dir.path().join("run.journal.toml")).unwrap();
-        let expected = journal.split("[expected]").nth(1).unwrap_or_default().split("[[").next().unwrap_or_default().to_string();
+        let expected = journal
+            .split("[expected]")
+            .nth(1)
+            .unwrap_or_default()
+            .split("[[")
+            .next()
+            .unwrap_or_default()
+            .to_string();
         assert!(expected.contains("alpha_end_rad"), "{journal}");
         assert_eq!(journal.matches("[[law]]").count(), 24, "one tape line per period of 6 s");
         ends.push(expected);

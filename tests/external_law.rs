@@ -75,7 +75,9 @@ fn the_python_law_flies_the_built_in_laws_flight_to_the_bit() {
     let dir = tempfile::tempdir().unwrap();
     let outside = summary(&sim(dir.path(), &["--law-exec", &python_law("bellman.py")]));
     let inside = summary(&sim(dir.path(), &[]));
-    for key in ["end_reason", "end_time_s", "alpha_end_rad", "omega_x_end_rad_s", "pulses", "propellant_kg", "steps"] {
+    for key in
+        ["end_reason", "end_time_s", "alpha_end_rad", "omega_x_end_rad_s", "pulses", "propellant_kg", "steps"]
+    {
         assert_eq!(outside[key], inside[key], "{key}");
     }
     assert_eq!(outside["control"], "external");
@@ -133,22 +135,38 @@ fn a_hanging_law_times_out_within_its_timeout_and_half_a_second() {
 fn a_journal_replays_without_the_law_and_verify_law_finds_the_first_difference() {
     let dir = tempfile::tempdir().unwrap();
     let journal = dir.path().join("flight.journal.toml");
-    let flown = sim(dir.path(), &["--law-exec", &python_law("bellman.py"), "--journal", journal.to_str().unwrap()]);
+    let flown =
+        sim(dir.path(), &["--law-exec", &python_law("bellman.py"), "--journal", journal.to_str().unwrap()]);
     assert!(flown.status.success(), "{}", String::from_utf8_lossy(&flown.stderr));
     let text = std::fs::read_to_string(&journal).unwrap();
     assert_eq!(text.matches("[[law]]").count(), 626, "one tape line per control period");
 
-    let replayed = descent(dir.path()).args(["replay", "flight.journal.toml", "--no-record"]).output().unwrap();
+    let replayed =
+        descent(dir.path()).args(["replay", "flight.journal.toml", "--no-record"]).output().unwrap();
     assert!(replayed.status.success());
     assert!(String::from_utf8_lossy(&replayed.stderr).contains("matches the journal's flight bit for bit"));
 
     let same = descent(dir.path())
-        .args(["replay", "flight.journal.toml", "--no-record", "--quiet", "--verify-law", &python_law("bellman.py")])
+        .args([
+            "replay",
+            "flight.journal.toml",
+            "--no-record",
+            "--quiet",
+            "--verify-law",
+            &python_law("bellman.py"),
+        ])
         .output()
         .unwrap();
     assert_eq!(same.status.code(), Some(0), "{}", String::from_utf8_lossy(&same.stderr));
     let changed = descent(dir.path())
-        .args(["replay", "flight.journal.toml", "--no-record", "--quiet", "--verify-law", &broken("changed", 50)])
+        .args([
+            "replay",
+            "flight.journal.toml",
+            "--no-record",
+            "--quiet",
+            "--verify-law",
+            &broken("changed", 50),
+        ])
         .output()
         .unwrap();
     assert_eq!(changed.status.code(), Some(1));

@@ -7,21 +7,8 @@
 use super::{Level, Observer, Sim, SimError, Status};
 use crate::config::Reconfigurable;
 use crate::control::external::{FaultPolicy, LawFault, LawPort, LawRequest, TapeEntry};
-use crate::control::{ControlMode, JetId, Torque};
+use crate::control::{ControlMode, JetId};
 use crate::motion::AttitudeModel;
-
-/// The external law's side of a flight.
-#[derive(Default)]
-pub(super) struct ExternalLaw {
-    port: Option<Box<dyn LawPort + Send>>,
-    /// The number of the last period asked.
-    seq: u64,
-    tape: Vec<TapeEntry>,
-    /// The law's last demand, before the model's gate.
-    last_demand: Torque,
-    /// After a fault under `hold`: the last demand stands for the rest of the flight.
-    holding: bool,
-}
 
 impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
     /// Connects the external law the flight asks while `control.law = "external"` is in

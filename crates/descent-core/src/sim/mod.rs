@@ -6,6 +6,7 @@ mod any;
 mod command;
 mod end;
 mod external;
+mod law_state;
 mod memory;
 mod observer;
 pub mod replay;
@@ -134,7 +135,7 @@ pub struct Sim<M: AttitudeModel, S: Reconfigurable> {
     started: bool,
     journal: Vec<JournalEntry>,
     /// The external law, when one flies (see `sim::external`).
-    law: external::ExternalLaw,
+    law: law_state::ExternalLaw,
 }
 
 impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
@@ -182,7 +183,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             status: Status::Running,
             started: false,
             journal: Vec::new(),
-            law: external::ExternalLaw::default(),
+            law: law_state::ExternalLaw::default(),
             scenario,
         }
     }
