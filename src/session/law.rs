@@ -418,11 +418,15 @@ impl LawConnection {
         // A law that failed is not waited for: it may be hanging.
         let grace = if self.faulted { Duration::ZERO } else { EXIT_GRACE };
         let deadline = Instant::now() + grace;
+        // A law exits within a fraction of a millisecond of its input closing: look often
+        // at first (a 10 ms nap cost a short flight a sixth of its time), then less.
+        let mut nap = Duration::from_micros(100);
         while Instant::now() < deadline {
             if let Ok(Some(_)) = child.try_wait() {
                 return;
             }
-            std::thread::sleep(Duration::from_millis(10));
+            std::thread::sleep(nap);
+            nap = (nap * 2).min(Duration::from_millis(10));
         }
         if let Ok(pid) = i32::try_from(child.id()) {
             // SAFETY: signals the child's own process group (it leads it).
