@@ -1,6 +1,7 @@
 //! Campaigns end to end: results independent of `--jobs` and of sharding, a single run
 //! reproduced by its seed and index, dispersed values reaching the run, bad dispersion
-//! specs refused, and Ctrl-C keeping the finished runs.
+//! specs refused, Ctrl-C keeping the finished runs, rows that reach the file as the campaign
+//! flies (and survive `kill -9`), a full disk, and `summarize` refusing rows no campaign writes.
 
 use std::path::Path;
 
@@ -262,4 +263,141 @@ fn a_campaign_flies_on_the_rigid_body_independent_of_jobs() {
     assert_eq!(one, two, "--jobs 1 and --jobs 2 give the same CSV on rigid_body");
     let (paper, _) = mc(dir.path(), &["--jobs", "2"]);
     assert_ne!(one, paper, "the rigid body flies differently from the paper model");
+}
+
+/// Starts a long campaign writing `csv` (run from `dir`).
+#[cfg(unix)]
+fn long_campaign(dir: &Path, csv: &Path) -> std::process::Child {
+    std::process::Command::new(assert_cmd::cargo::cargo_bin("descent"))
+        .args(["mc", "bakry2022-dispersed", "--runs", "100000", "--seed", "3", "--jobs", "2", "--csv"])
+        .arg(csv)
+        .args(SHORT)
+        .current_dir(dir)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+#[cfg(unix)]
+#[test]
+fn rows_reach_the_file_as_the_campaign_flies_and_survive_a_kill_9() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("growing.csv");
+    let mut child = long_campaign(dir.path(), &csv);
+    // The file grows while the campaign flies: rows are there long before its end.
+    let start = std::time::Instant::now();
+    let rows_now = || std::fs::read_to_string(&csv).map_or(0, |t| t.lines().count().saturating_sub(1));
+    while rows_now() < 50 {
+        assert!(start.elapsed() < std::time::Duration::from_secs(30), "no rows in the file after 30 s");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    child.kill().unwrap();
+    assert!(child.wait().unwrap().code().is_none(), "killed by SIGKILL");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let whole = &text[..=text.rfind('\n').unwrap()];
+    let indices: Vec<u64> =
+        whole.lines().skip(1).map(|l| l.split(',').next().unwrap().parse().unwrap()).collect();
+    assert_eq!(
+        indices,
+        (0..indices.len() as u64).collect::<Vec<_>>(),
+        "the rows so far, in order, with no gap"
+    );
+    // summarize reads what is there (a torn last line is left out, with a note) and says
+    // which runs are missing.
+    let out = descent(dir.path()).args(["summarize"]).arg(&csv).output().unwrap();
+    let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stdout.contains(&format!("{} of 100000 runs", indices.len())), "{stdout}");
+    let missing = 100_000 - indices.len();
+    assert!(
+        stderr.contains(&format!("{missing} of 100000 runs are missing: {}-99999", indices.len())),
+        "{stderr}"
+    );
+    if !text.ends_with('\n') {
+        assert!(stderr.contains("last line is incomplete"), "{stderr}");
+    }
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn a_full_disk_still_prints_the_summary_and_names_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    // /dev/full takes the header's creation and refuses every write with ENOSPC.
+    let out = descent(dir.path())
+        .args(["mc", "bakry2022-dispersed", "--runs", "6", "--seed", "1", "--csv", "/dev/full"])
+        .args(SHORT)
+        .output()
+        .unwrap();
+    let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert_eq!(out.status.code(), Some(3), "{stderr}");
+    assert!(stdout.contains("campaign bakry2022-dispersed") && stdout.contains("6 of 6 runs"), "{stdout}");
+    assert!(stderr.contains("/dev/full") && stderr.contains("No space left"), "{stderr}");
+}
+
+#[test]
+fn summarize_refuses_rows_a_campaign_never_writes() {
+    let dir = tempfile::tempdir().unwrap();
+    let (text, _) = mc(dir.path(), &[]);
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let edit = |name: &str, value: &str| {
+        let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+        let mut cells: Vec<String> = lines[3].split(',').map(str::to_string).collect();
+        cells[column(name)] = value.to_string();
+        lines[3] = cells.join(",");
+        lines.join("\n") + "\n"
+    };
+    for (name, value, says) in [
+        ("end_reason", "running", "not an end reason a campaign writes"),
+        ("end_reason", "interrupted", "not an end reason a campaign writes"),
+        ("alpha_end_rad", "NaN", "`NaN` is not a finite number"),
+        ("propellant_kg", "inf", "`inf` is not a finite number"),
+        ("campaign_runs", "18446744073709551615", "campaign_runs `18446744073709551615` is outside"),
+    ] {
+        let path = dir.path().join("edited.csv");
+        let edited = if name == "campaign_runs" {
+            // The same on every row, to get past the check that they are one campaign.
+            assert_eq!(header.last(), Some(&"campaign_runs"));
+            text.lines()
+                .map(|l| l.strip_suffix(",12").map_or(l.to_string(), |l| format!("{l},{value}")) + "\n")
+                .collect()
+        } else {
+            edit(name, value)
+        };
+        std::fs::write(&path, edited).unwrap();
+        let out = descent(dir.path()).arg("summarize").arg(&path).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}={value}: {stderr}");
+        assert!(stderr.contains(says), "{name}={value}: {stderr}");
+    }
+}
+
+#[cfg(unix)]
+#[test]
+fn a_finished_row_is_in_the_file_within_a_second_while_later_runs_fly() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("slow.csv");
+    // Three runs of about a second each: a few hundred bytes that a buffer would keep to the end.
+    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("descent"))
+        .args(["mc", "bakry2022-dispersed", "--runs", "3", "--seed", "3", "--jobs", "1", "--quiet", "--csv"])
+        .arg(&csv)
+        .args(SHORT)
+        .args(["--set", "integrator.step_s=1e-6"])
+        .current_dir(dir.path())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    let rows_now = || std::fs::read_to_string(&csv).map_or(0, |t| t.lines().count().saturating_sub(1));
+    while rows_now() == 0 {
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!("the campaign ended ({status}) before any row reached its file");
+        }
+        assert!(start.elapsed() < std::time::Duration::from_secs(60), "no row after 60 s");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    assert!(child.try_wait().unwrap().is_none(), "the first row came while later runs flew");
+    assert!(child.wait().unwrap().success());
+    assert_eq!(rows_now(), 3);
 }

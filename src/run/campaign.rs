@@ -7,12 +7,13 @@
 
 use std::fmt::Write as _;
 use std::path::Path;
+use std::time::{Duration, Instant};
 
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
-use rayon::prelude::*;
 
 use super::campaign_report::{self, CampaignId, InvalidDraw, Limits, RowOutcome, RunRow};
+use super::ordered;
 use crate::session::law::{LawHandle, LawOptions, WorkerLaws};
 use crate::session::options::CampaignOptions;
 use crate::session::outputs::{RECORDINGS_FOLDER, default_recording_path};
@@ -138,7 +139,7 @@ pub fn run(base: Scenario, campaign: &CampaignOptions, law: &LawOptions) -> Resu
         return Err(Failure::setup(anyhow::anyhow!("--runs must be at least 1")));
     }
     let range = campaign.shard.map_or(0..campaign.runs, |s| s.range(campaign.runs));
-    let mut csv = match &campaign.csv {
+    let csv = match &campaign.csv {
         Some(path) => {
             let id = campaign_id(&base, &dispersions, campaign);
             let external = base.config.control.mode == descent_core::control::ControlMode::External;
@@ -152,59 +153,92 @@ pub fn run(base: Scenario, campaign: &CampaignOptions, law: &LawOptions) -> Resu
         .build()
         .map_err(|e| Failure::setup(anyhow::anyhow!("cannot start the worker threads: {e}")))?;
     let progress = progress_bar(range.end - range.start, campaign.quiet);
-    let started = std::time::Instant::now();
+    let started = Instant::now();
     let laws = WorkerLaws::new(&base, law, campaign.csv.clone(), pool.current_num_threads());
-    let results: Vec<RunResult> = pool.install(|| {
-        range
-            .clone()
-            .into_par_iter()
-            .filter_map(|index| {
-                if interrupt::requested() {
-                    return None;
-                }
-                let result = run_one(&base, &dispersions, campaign.seed, index, &laws);
-                let interrupted = result
-                    .summary
-                    .as_ref()
-                    .is_some_and(|s| s.end_reason == RunEnd::Ended(EndReason::Interrupted));
-                progress.inc(1);
-                (!interrupted).then_some(result)
-            })
-            .collect()
-    });
+    let fly = |index| {
+        let result = run_one(&base, &dispersions, campaign.seed, index, &laws);
+        let interrupted =
+            result.summary.as_ref().is_some_and(|s| s.end_reason == RunEnd::Ended(EndReason::Interrupted));
+        (!interrupted).then_some(result)
+    };
+    let mut kept = Kept { csv, rows: Vec::new(), progress: &progress, laws: &laws, flushed: Instant::now() };
+    ordered::fly_in_order(&pool, range, fly, interrupt::requested, &mut kept);
     progress.finish_and_clear();
     let elapsed_s = started.elapsed().as_secs_f64();
     let interrupted = interrupt::requested();
-
-    if let Some(csv) = &mut csv {
-        if let (Some(law), Some((name, version))) = (&mut csv.law, laws.identity()) {
-            *law = [name, version];
-        }
-        for result in &results {
-            csv.row(result);
-        }
-        csv.finish().map_err(Failure::running)?;
-    }
+    let Kept { csv, rows, .. } = kept;
+    // The summary comes from the rows as they were flown: a CSV that could not be written
+    // (a full disk) is reported after it, not instead of it.
+    let csv_error = csv.and_then(|mut csv| csv.finish().err());
     let jobs = pool.current_num_threads();
     if !campaign.quiet {
-        print(&report(&base, &dispersions, campaign, &results, jobs, elapsed_s))?;
+        print(&report(&base, &dispersions, campaign, &rows, jobs, elapsed_s))?;
+    }
+    if let Some(error) = csv_error {
+        return Err(Failure::running(error));
     }
     if campaign.record_worst > 0 && !interrupted {
-        record_worst(&base, &dispersions, campaign, &results, &laws)?;
+        record_worst(&base, &dispersions, campaign, &rows, &laws)?;
     }
     if interrupted {
         if !campaign.quiet {
-            say(&format!("interrupted: {} finished runs kept", results.len()));
+            say(&format!("interrupted: {} finished runs kept", rows.len()));
         }
         return Ok(Outcome::Interrupted);
     }
     match campaign.min_pass_rate {
         Some(minimum) => {
-            let passed = results.iter().filter(|r| r.passed()).count() as f64;
-            let rate = 100.0 * passed / results.len().max(1) as f64;
+            let passed = rows.iter().filter(|r| r.passed()).count() as f64;
+            let rate = 100.0 * passed / rows.len().max(1) as f64;
             Ok(Outcome::Criteria { met: rate >= minimum })
         }
         None => Ok(Outcome::Done),
+    }
+}
+
+/// What a campaign keeps of its runs as they come in index order: the CSV, which grows as
+/// they do (flushed at least once a second), and a few numbers per run for the summary.
+struct Kept<'a> {
+    csv: Option<CsvOut>,
+    rows: Vec<RunRow>,
+    progress: &'a ProgressBar,
+    laws: &'a WorkerLaws<'a>,
+    flushed: Instant,
+}
+
+/// How long a finished row may wait in memory before it is in the file.
+pub const FLUSH_EVERY: Duration = Duration::from_secs(1);
+
+impl Kept<'_> {
+    fn flush_when_due(&mut self) {
+        if let Some(csv) = &mut self.csv
+            && self.flushed.elapsed() >= FLUSH_EVERY - ordered::IDLE_EVERY
+        {
+            csv.table.flush();
+            self.flushed = Instant::now();
+        }
+    }
+}
+
+impl ordered::Sink<RunResult> for Kept<'_> {
+    fn deliver(&mut self, result: RunResult) {
+        self.progress.inc(1);
+        if let Some(csv) = &mut self.csv {
+            // The law's name and version are known once a worker has started it, which is
+            // before its first run ends.
+            if let (Some(law), Some((name, version))) = (&mut csv.law, self.laws.identity())
+                && law[0].is_empty()
+            {
+                *law = [name, version];
+            }
+            csv.row(&result);
+        }
+        self.rows.push(result.row());
+        self.flush_when_due();
+    }
+
+    fn idle(&mut self) {
+        self.flush_when_due();
     }
 }
 
@@ -224,12 +258,11 @@ pub fn report(
     base: &Scenario,
     dispersions: &Dispersions,
     campaign: &CampaignOptions,
-    results: &[RunResult],
+    rows: &[RunRow],
     jobs: usize,
     elapsed_s: f64,
 ) -> String {
     let id = campaign_id(base, dispersions, campaign);
-    let rows: Vec<RunRow> = results.iter().map(RunResult::row).collect();
     let n = rows.len();
     let shard = campaign.shard.map_or(String::new(), |s| format!(", shard {}/{}", s.index, s.count));
     let planned = campaign.shard.map_or(campaign.runs, |s| {
@@ -239,7 +272,7 @@ pub fn report(
     let mut out = campaign_report::header(&CampaignId { planned_runs: planned, ..id.clone() }, n, &shard);
     let _ =
         writeln!(out, "  {jobs} jobs, {elapsed_s:.2} s wall, {:.1} runs/s", n as f64 / elapsed_s.max(1e-9));
-    out + &campaign_report::body(&id, &rows)
+    out + &campaign_report::body(&id, rows)
 }
 
 /// What names this campaign in its summaries and in every CSV row.
@@ -275,24 +308,21 @@ fn record_worst(
     base: &Scenario,
     dispersions: &Dispersions,
     campaign: &CampaignOptions,
-    results: &[RunResult],
+    rows: &[RunRow],
     laws: &WorkerLaws,
 ) -> Result<(), Failure> {
     let limits = campaign_id(base, dispersions, campaign).limits;
-    let mut worst: Vec<&RunResult> = results.iter().filter(|r| r.summary.is_some()).collect();
-    worst.sort_by(|a, b| {
-        let (a_row, b_row) = (a.row(), b.row());
-        b_row.badness(limits).total_cmp(&a_row.badness(limits)).then(a.draw.run_index.cmp(&b.draw.run_index))
-    });
+    let mut worst: Vec<&RunRow> = rows.iter().filter(|r| r.outcome.is_ok()).collect();
+    worst.sort_by(|a, b| b.badness(limits).total_cmp(&a.badness(limits)).then(a.run_index.cmp(&b.run_index)));
     for r in worst.into_iter().take(campaign.record_worst) {
-        let (_, scenario) = run_scenario(base, dispersions, campaign.seed, r.draw.run_index)
+        let (_, scenario) = run_scenario(base, dispersions, campaign.seed, r.run_index)
             .map_err(|e| Failure::running(anyhow::anyhow!(e)))?;
-        let name = format!("{}-run{}", base.config.name, r.draw.run_index);
+        let name = format!("{}-run{}", base.config.name, r.run_index);
         let path = default_recording_path(&name, Path::new(RECORDINGS_FOLDER));
         let law = laws.get().map_err(|e| Failure::setup(anyhow::anyhow!(e)))?;
         record_one(scenario, &path, law)?;
         if !campaign.quiet {
-            say(&format!("recorded run {} to {}", r.draw.run_index, path.display()));
+            say(&format!("recorded run {} to {}", r.run_index, path.display()));
         }
     }
     Ok(())

@@ -194,7 +194,7 @@ pub fn reproduce_command(id: &CampaignId, run_index: u64) -> String {
 }
 
 /// The same summary as one JSON object.
-pub fn json(id: &CampaignId, rows: &[RunRow], missing: &[u64]) -> serde_json::Value {
+pub fn json(id: &CampaignId, rows: &[RunRow], missing: &[(u64, u64)]) -> serde_json::Value {
     let n = rows.len() as u64;
     let passed = rows.iter().filter(|r| r.passed()).count() as u64;
     let (lo, hi) = wilson_interval(passed, n, Z_95);
@@ -235,7 +235,8 @@ pub fn json(id: &CampaignId, rows: &[RunRow], missing: &[u64]) -> serde_json::Va
         "seed": id.seed,
         "runs_planned": id.planned_runs,
         "runs": n,
-        "missing_run_indices": missing,
+        "missing_runs": missing.iter().map(|(first, last)| last - first + 1).sum::<u64>(),
+        "missing_run_ranges": missing,
         "passed": passed,
         "pass_rate_percent": if n > 0 { 100.0 * passed as f64 / n as f64 } else { 0.0 },
         "wilson_95_percent": [100.0 * lo, 100.0 * hi],

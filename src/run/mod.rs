@@ -10,6 +10,7 @@ pub mod compare;
 pub mod compare_models;
 pub mod headless;
 pub mod law_check;
+pub mod ordered;
 pub mod report;
 pub mod summarize;
 pub mod sweep;

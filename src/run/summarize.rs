@@ -3,14 +3,14 @@
 //! rows must come from one campaign (the same `campaign_*` columns), each run index at most
 //! once; missing indices are reported.
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use super::campaign::CAMPAIGN_COLUMNS;
 use super::campaign_report::{self, CampaignId, InvalidDraw, Limits, RowOutcome, RunRow};
 use crate::session::{Failure, Outcome, load_scenario, print, say};
 use descent_core::control::{JetFault, JetId};
-use descent_core::sim::RunEnd;
+use descent_core::sim::{EndReason, RunEnd};
 use descent_scenario::dispersion::Dispersions;
 
 /// What `descent summarize` is asked for.
@@ -20,14 +20,14 @@ pub struct SummarizeOptions {
     pub json: bool,
 }
 
-/// One CSV row by column name.
-type Record = BTreeMap<String, String>;
+/// The most runs a campaign CSV may say it has (`campaign_runs`): far beyond any campaign,
+/// and small enough that every count and index fits.
+const MAX_CAMPAIGN_RUNS: u64 = 1 << 48;
 
 pub fn run(options: &SummarizeOptions) -> Result<Outcome, Failure> {
-    let records = read_all(&options.csvs)?;
-    let (argument, seed, runs) = one_campaign(&records)?;
-    let rows = records.iter().map(row_of).collect::<Result<Vec<_>, _>>().map_err(Failure::setup)?;
-    let missing = missing_indices(&rows, runs)?;
+    let Campaign { identity, rows } = read_all(&options.csvs)?;
+    let (argument, seed, runs) = campaign_numbers(&identity)?;
+    let missing = missing_ranges(&rows, runs)?;
     let id = campaign_id(&argument, seed, runs)?;
     if options.json {
         let text = serde_json::to_string_pretty(&campaign_report::json(&id, &rows, &missing))
@@ -39,24 +39,36 @@ pub fn run(options: &SummarizeOptions) -> Result<Outcome, Failure> {
     if missing.is_empty() {
         return Ok(Outcome::Done);
     }
-    say(&format!("{} of {runs} runs are missing: {}", missing.len(), ranges_text(&missing)));
+    let count: u64 = missing.iter().map(|(first, last)| last - first + 1).sum();
+    say(&format!("{count} of {runs} runs are missing: {}", ranges_text(&missing)));
     Ok(Outcome::Criteria { met: false })
 }
 
-/// Every data row of every file; a header line repeated inside a file is skipped, so the
-/// shards may be given apart or concatenated.
-fn read_all(paths: &[PathBuf]) -> Result<Vec<Record>, Failure> {
-    let mut records = Vec::new();
+/// The rows of every file, and the `campaign_*` cells they all share.
+struct Campaign {
+    identity: [String; 3],
+    rows: Vec<RunRow>,
+}
+
+/// Every data row of every file, read into the few numbers the summary needs as it goes (a
+/// row's text is not kept); a header line repeated inside a file is skipped, so the shards
+/// may be given apart or concatenated. A last line without its newline is a row cut off by
+/// a kill: it is left out, with a note.
+fn read_all(paths: &[PathBuf]) -> Result<Campaign, Failure> {
+    let mut campaign: Option<Campaign> = None;
     for path in paths {
         let fail = |e: &dyn std::fmt::Display| Failure::setup(anyhow::anyhow!("{}: {e}", path.display()));
         let text = descent_scenario::read_input(path).map_err(|e| fail(&e))?;
-        let mut reader = csv::ReaderBuilder::new().has_headers(true).from_reader(text.as_bytes());
-        let header = reader.headers().map_err(|e| fail(&e))?.clone();
-        for column in ["run_index", "run_seed", "end_reason"].iter().chain(CAMPAIGN_COLUMNS.iter()) {
-            if !header.iter().any(|h| h == *column) {
-                return Err(fail(&format!("not a campaign CSV of this version (no `{column}` column)")));
-            }
+        let whole = whole_lines(&text);
+        if whole.len() < text.len() && whole.contains('\n') {
+            say(&format!(
+                "{}: its last line is incomplete (a row cut off mid-write): left out",
+                path.display()
+            ));
         }
+        let mut reader = csv::ReaderBuilder::new().has_headers(true).from_reader(whole.as_bytes());
+        let header = reader.headers().map_err(|e| fail(&e))?.clone();
+        let columns = Columns::of(&header).map_err(|e| fail(&e))?;
         for (line, result) in reader.records().enumerate() {
             let record = result.map_err(|e| fail(&e))?;
             if record == header {
@@ -70,60 +82,102 @@ fn read_all(paths: &[PathBuf]) -> Result<Vec<Record>, Failure> {
                     header.len()
                 )));
             }
-            records.push(
-                header.iter().zip(record.iter()).map(|(h, v)| (h.to_string(), v.to_string())).collect(),
-            );
+            let identity = CAMPAIGN_COLUMNS.map(|c| columns.cell(&record, c).to_string());
+            let row = row_of(&columns, &record).map_err(|e| fail(&e))?;
+            match &mut campaign {
+                None => campaign = Some(Campaign { identity, rows: vec![row] }),
+                Some(campaign) if campaign.identity == identity => campaign.rows.push(row),
+                Some(campaign) => return Err(different_campaigns(&campaign.identity, &identity)),
+            }
         }
     }
-    if records.is_empty() {
-        return Err(Failure::setup(anyhow::anyhow!("no runs in the CSVs given")));
-    }
-    Ok(records)
+    campaign.ok_or_else(|| Failure::setup(anyhow::anyhow!("no runs in the CSVs given")))
 }
 
-fn cell<'a>(record: &'a Record, column: &str) -> &'a str {
-    record.get(column).map_or("", String::as_str)
+/// The text up to and including its last newline (all of it when it ends with one).
+fn whole_lines(text: &str) -> &str {
+    if text.ends_with('\n') { text } else { text.rfind('\n').map_or(text, |end| &text[..=end]) }
 }
 
-/// The campaign every row belongs to: (scenario argument, seed, planned runs).
-fn one_campaign(records: &[Record]) -> Result<(String, u64, u64), Failure> {
-    let identity = |r: &Record| CAMPAIGN_COLUMNS.map(|c| cell(r, c).to_string());
-    let first = identity(&records[0]);
-    if let Some(other) = records.iter().map(identity).find(|i| *i != first) {
-        return Err(Failure::setup(anyhow::anyhow!(
-            "the rows come from different campaigns: `{}` seed {} of {} runs, and `{}` seed {} of {} runs",
-            first[0],
-            first[1],
-            first[2],
-            other[0],
-            other[1],
-            other[2]
-        )));
+/// Where each column of one file is.
+struct Columns(BTreeMap<String, usize>);
+
+impl Columns {
+    fn of(header: &csv::StringRecord) -> Result<Self, String> {
+        let positions: BTreeMap<String, usize> =
+            header.iter().enumerate().map(|(at, name)| (name.to_string(), at)).collect();
+        for column in ["run_index", "run_seed", "end_reason"].iter().chain(CAMPAIGN_COLUMNS.iter()) {
+            if !positions.contains_key(*column) {
+                return Err(format!("not a campaign CSV of this version (no `{column}` column)"));
+            }
+        }
+        Ok(Self(positions))
     }
+
+    fn cell<'a>(&self, record: &'a csv::StringRecord, column: &str) -> &'a str {
+        self.0.get(column).and_then(|&at| record.get(at)).unwrap_or("")
+    }
+}
+
+fn different_campaigns(first: &[String; 3], other: &[String; 3]) -> Failure {
+    Failure::setup(anyhow::anyhow!(
+        "the rows come from different campaigns: `{}` seed {} of {} runs, and `{}` seed {} of {} runs",
+        first[0],
+        first[1],
+        first[2],
+        other[0],
+        other[1],
+        other[2]
+    ))
+}
+
+/// The campaign's (scenario argument, seed, planned runs).
+fn campaign_numbers(identity: &[String; 3]) -> Result<(String, u64, u64), Failure> {
     let number = |text: &str, what: &str| {
         text.parse::<u64>()
             .map_err(|_| Failure::setup(anyhow::anyhow!("{what} `{text}` is not a whole number")))
     };
-    Ok((first[0].clone(), number(&first[1], "campaign_seed")?, number(&first[2], "campaign_runs")?))
+    let runs = number(&identity[2], "campaign_runs")?;
+    if runs == 0 || runs > MAX_CAMPAIGN_RUNS {
+        return Err(Failure::setup(anyhow::anyhow!(
+            "campaign_runs `{runs}` is outside 1..={MAX_CAMPAIGN_RUNS}"
+        )));
+    }
+    Ok((identity[0].clone(), number(&identity[1], "campaign_seed")?, runs))
 }
 
 /// A CSV cell that does not hold what its column needs.
 #[derive(Debug, thiserror::Error)]
-#[error("`{0}` is not a number")]
+#[error("`{0}` is not a finite number")]
 struct NotANumber(String);
 
 fn optional(text: &str) -> Result<Option<f64>, NotANumber> {
-    if text.is_empty() { Ok(None) } else { number(text).map(Some) }
+    if text.is_empty() { Ok(None) } else { finite(text).map(Some) }
 }
+
+/// A number that must be finite (a time, a mass, a criterion's value).
+fn finite(text: &str) -> Result<f64, NotANumber> {
+    number(text).and_then(|v| if v.is_finite() { Ok(v) } else { Err(NotANumber(text.to_string())) })
+}
+
+/// How a campaign's runs can end in its CSV (a run cut off by an interrupt is not written).
+const CAMPAIGN_ENDS: [RunEnd; 5] = [
+    RunEnd::PARACHUTE,
+    RunEnd::Ended(EndReason::Ground),
+    RunEnd::Ended(EndReason::TimeLimit),
+    RunEnd::Failed,
+    RunEnd::LawFault,
+];
 
 fn number(text: &str) -> Result<f64, NotANumber> {
     text.parse::<f64>().map_err(|_| NotANumber(text.to_string()))
 }
 
 /// A CSV row as the campaign's summary keeps a run.
-fn row_of(record: &Record) -> Result<RunRow, anyhow::Error> {
-    let index_text = cell(record, "run_index");
-    let whole = |column: &str| cell(record, column).parse::<u64>();
+fn row_of(columns: &Columns, record: &csv::StringRecord) -> Result<RunRow, anyhow::Error> {
+    let cell = |column: &str| columns.cell(record, column);
+    let index_text = cell("run_index");
+    let whole = |column: &str| cell(column).parse::<u64>();
     let run_index =
         whole("run_index").map_err(|_| anyhow::anyhow!("run_index `{index_text}` is not a whole number"))?;
     let bad = |e: NotANumber| anyhow::anyhow!("run {run_index}: {e}");
@@ -131,65 +185,70 @@ fn row_of(record: &Record) -> Result<RunRow, anyhow::Error> {
         whole("run_seed").map_err(|_| anyhow::anyhow!("run {run_index}: run_seed is not a whole number"))?;
     let mut failures = Vec::new();
     for jet in JetId::ALL {
-        let fault = match cell(record, &format!("{jet}_failure")) {
+        let fault = match cell(&format!("{jet}_failure")) {
             "fail_off" => JetFault::FailedOff,
             "stuck_on" => JetFault::StuckOn,
             _ => continue,
         };
-        failures.push((jet, fault, number(cell(record, &format!("{jet}_failure_at_s"))).map_err(bad)?));
+        let at_s = finite(cell(&format!("{jet}_failure_at_s"))).map_err(bad)?;
+        failures.push((jet, fault, at_s));
     }
-    let reason = cell(record, "end_reason");
+    let reason = cell("end_reason");
     let outcome = match RunEnd::from_name(reason) {
-        None if reason == "invalid_draw" => Err(InvalidDraw(cell(record, "error").to_string())),
-        None => return Err(anyhow::anyhow!("run {run_index}: unknown end_reason `{reason}`")),
-        Some(end_reason) => Ok(RowOutcome {
-            end_reason,
-            criteria_met: cell(record, "criteria_met") == "true",
-            end_time_s: number(cell(record, "end_time_s")).map_err(bad)?,
-            alpha_end_rad: number(cell(record, "alpha_end_rad")).map_err(bad)?,
-            omega_x_end_rad_s: number(cell(record, "omega_x_end_rad_s")).map_err(bad)?,
-            alpha_settle_s: optional(cell(record, "alpha_settle_s")).map_err(bad)?,
-            omega_x_settle_s: optional(cell(record, "omega_x_settle_s")).map_err(bad)?,
-            alpha_first_below_s: optional(cell(record, "alpha_first_below_s")).map_err(bad)?,
-            propellant_kg: number(cell(record, "propellant_kg")).map_err(bad)?,
-        }),
+        None if reason == "invalid_draw" => Err(InvalidDraw(cell("error").to_string())),
+        Some(end_reason) if CAMPAIGN_ENDS.contains(&end_reason) => {
+            // A failed flight may end on values that are not numbers; any other ends on
+            // finite ones.
+            let state = if matches!(end_reason, RunEnd::Failed | RunEnd::LawFault) { number } else { finite };
+            Ok(RowOutcome {
+                end_reason,
+                criteria_met: cell("criteria_met") == "true",
+                end_time_s: finite(cell("end_time_s")).map_err(bad)?,
+                alpha_end_rad: state(cell("alpha_end_rad")).map_err(bad)?,
+                omega_x_end_rad_s: state(cell("omega_x_end_rad_s")).map_err(bad)?,
+                alpha_settle_s: optional(cell("alpha_settle_s")).map_err(bad)?,
+                omega_x_settle_s: optional(cell("omega_x_settle_s")).map_err(bad)?,
+                alpha_first_below_s: optional(cell("alpha_first_below_s")).map_err(bad)?,
+                propellant_kg: finite(cell("propellant_kg")).map_err(bad)?,
+            })
+        }
+        _ => {
+            return Err(anyhow::anyhow!(
+                "run {run_index}: `{reason}` is not an end reason a campaign writes"
+            ));
+        }
     };
     Ok(RunRow { run_index, run_seed, failures, outcome })
 }
 
-/// The indices of `0..runs` no row has; a repeated or out-of-range index is an error.
-fn missing_indices(rows: &[RunRow], runs: u64) -> Result<Vec<u64>, Failure> {
-    let mut seen = BTreeSet::new();
-    for row in rows {
-        if row.run_index >= runs {
-            return Err(Failure::setup(anyhow::anyhow!(
-                "run {} is outside the campaign's {runs} runs",
-                row.run_index
-            )));
-        }
-        if !seen.insert(row.run_index) {
-            return Err(Failure::setup(anyhow::anyhow!(
-                "run {} appears twice (a shard given twice?)",
-                row.run_index
-            )));
-        }
+/// The indices of `0..runs` no row has, as inclusive ranges (found from the sorted rows,
+/// never by listing every index); a repeated or out-of-range index is an error.
+fn missing_ranges(rows: &[RunRow], runs: u64) -> Result<Vec<(u64, u64)>, Failure> {
+    let mut indices: Vec<u64> = rows.iter().map(|r| r.run_index).collect();
+    indices.sort_unstable();
+    if let Some(&beyond) = indices.iter().find(|&&i| i >= runs) {
+        return Err(Failure::setup(anyhow::anyhow!("run {beyond} is outside the campaign's {runs} runs")));
     }
-    Ok((0..runs).filter(|i| !seen.contains(i)).collect())
+    if let Some(pair) = indices.windows(2).find(|w| w[0] == w[1]) {
+        return Err(Failure::setup(anyhow::anyhow!("run {} appears twice (a shard given twice?)", pair[0])));
+    }
+    let mut missing = Vec::new();
+    let mut next = 0;
+    for index in indices.into_iter().chain([runs]) {
+        if index > next {
+            missing.push((next, index - 1));
+        }
+        next = index + 1;
+    }
+    Ok(missing)
 }
 
-/// `3-7, 12` for [3, 4, 5, 6, 7, 12].
-fn ranges_text(indices: &[u64]) -> String {
-    let mut parts: Vec<String> = Vec::new();
-    let mut i = 0;
-    while i < indices.len() {
-        let start = indices[i];
-        while i + 1 < indices.len() && indices[i + 1] == indices[i] + 1 {
-            i += 1;
-        }
-        parts.push(if indices[i] == start { start.to_string() } else { format!("{start}-{}", indices[i]) });
-        i += 1;
-    }
-    parts.join(", ")
+/// `3-7, 12` for [(3, 7), (12, 12)].
+fn ranges_text(ranges: &[(u64, u64)]) -> String {
+    let text = |&(first, last): &(u64, u64)| {
+        if first == last { first.to_string() } else { format!("{first}-{last}") }
+    };
+    ranges.iter().map(text).collect::<Vec<_>>().join(", ")
 }
 
 /// The campaign's scenario loaded again from its argument (`NAME --set K=V …`), for its name,
@@ -218,9 +277,25 @@ fn campaign_id(argument: &str, seed: u64, runs: u64) -> Result<CampaignId, Failu
 mod tests {
     use super::*;
 
+    fn row(run_index: u64) -> RunRow {
+        RunRow { run_index, run_seed: 0, failures: Vec::new(), outcome: Err(InvalidDraw(String::new())) }
+    }
+
     #[test]
-    fn missing_indices_read_as_ranges() {
-        assert_eq!(ranges_text(&[3, 4, 5, 6, 7, 12]), "3-7, 12");
-        assert_eq!(ranges_text(&[0]), "0");
+    fn missing_runs_are_found_as_ranges() {
+        let rows: Vec<RunRow> = [5, 0, 3, 4, 8].into_iter().map(row).collect();
+        assert_eq!(missing_ranges(&rows, 12).unwrap(), [(1, 2), (6, 7), (9, 11)]);
+        assert_eq!(ranges_text(&[(3, 7), (12, 12)]), "3-7, 12");
+        assert!(missing_ranges(&rows, 8).is_err(), "8 is outside 8 runs");
+        assert!(missing_ranges(&[row(2), row(2)], 3).is_err(), "a repeated run");
+        // A campaign of the most runs allowed is summarized without listing them.
+        assert_eq!(missing_ranges(&[row(0)], MAX_CAMPAIGN_RUNS).unwrap(), [(1, MAX_CAMPAIGN_RUNS - 1)]);
+    }
+
+    #[test]
+    fn a_torn_last_line_is_left_out() {
+        assert_eq!(whole_lines("a,b\n1,2\n3,"), "a,b\n1,2\n");
+        assert_eq!(whole_lines("a,b\n1,2\n"), "a,b\n1,2\n");
+        assert_eq!(whole_lines("a,b"), "a,b");
     }
 }

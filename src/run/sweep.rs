@@ -3,9 +3,11 @@
 
 use std::fmt::Write as _;
 
-use anyhow::Context;
-use rayon::prelude::*;
+use std::time::Instant;
 
+use anyhow::Context;
+
+use super::ordered;
 use crate::session::law::{LawOptions, WorkerLaws};
 use crate::session::options::{Range, SweepOptions};
 use crate::session::{Failure, Interrupt, Outcome, interrupt, print, say};
@@ -60,7 +62,7 @@ pub fn run(base: Scenario, options: &SweepOptions, law: &LawOptions) -> Result<O
             base.with_overrides(&overrides).map_err(Failure::setup)
         })
         .collect::<Result<_, _>>()?;
-    let mut out = match &options.csv {
+    let out = match &options.csv {
         Some(path) => Some(open_csv(path, ranges).map_err(Failure::setup)?),
         None => None,
     };
@@ -70,42 +72,71 @@ pub fn run(base: Scenario, options: &SweepOptions, law: &LawOptions) -> Result<O
         .build()
         .map_err(|e| Failure::setup(anyhow::anyhow!("cannot start the worker threads: {e}")))?;
     let laws = WorkerLaws::new(&base, law, options.csv.clone(), pool.current_num_threads());
-    let points: Vec<Point> = pool.install(|| {
-        grid.par_iter()
-            .zip(scenarios)
-            .filter_map(|(values, scenario)| {
-                if interrupt::requested() {
-                    return None;
-                }
-                let flown = laws
-                    .get()
-                    .and_then(|law| super::campaign::fly(scenario, Vec::new(), &Interrupt::signals(), law));
-                let outcome = match flown {
-                    Ok(finished) if finished.summary.end_reason == RunEnd::Ended(EndReason::Interrupted) => {
-                        return None;
-                    }
-                    Ok(finished) => match &finished.summary.error {
-                        Some(e) => Err(FlightFailed(e.clone())),
-                        None => Ok(finished.summary),
-                    },
-                    Err(e) => Err(FlightFailed(e)),
-                };
-                Some(Point { values: values.clone(), outcome })
-            })
-            .collect()
-    });
-    if let Some(out) = &mut out {
-        for p in &points {
-            write_row(out, p);
-        }
-        out.finish().context("writing the CSV").map_err(Failure::running)?;
-    }
+    let fly = |index: u64| {
+        let at = usize::try_from(index).ok()?;
+        let flown = laws.get().and_then(|law| {
+            super::campaign::fly(scenarios[at].clone(), Vec::new(), &Interrupt::signals(), law)
+        });
+        let outcome = match flown {
+            Ok(finished) if finished.summary.end_reason == RunEnd::Ended(EndReason::Interrupted) => {
+                return None;
+            }
+            Ok(finished) => match &finished.summary.error {
+                Some(e) => Err(FlightFailed(e.clone())),
+                None => Ok(finished.summary),
+            },
+            Err(e) => Err(FlightFailed(e)),
+        };
+        Some(Point { values: grid[at].clone(), outcome })
+    };
+    let mut kept = Kept { csv: out, points: Vec::new(), flushed: Instant::now() };
+    ordered::fly_in_order(&pool, 0..grid.len() as u64, fly, interrupt::requested, &mut kept);
+    let Kept { csv, points, .. } = kept;
+    // The table comes from the points as they were flown, even when the CSV could not be
+    // written (a full disk); the error follows it.
+    let csv_error = csv.and_then(|mut csv| csv.finish().err());
     print(&table(&base, ranges, &points))?;
+    if let Some(error) = csv_error {
+        return Err(Failure::running(anyhow::Error::new(error).context("writing the CSV")));
+    }
     if interrupt::requested() {
         say(&format!("interrupted: {} of {} grid points flown", points.len(), grid.len()));
         return Ok(Outcome::Interrupted);
     }
     Ok(Outcome::Done)
+}
+
+/// The grid points as they come in order: the CSV, which grows as they do (flushed at least
+/// once a second), and the points for the table.
+struct Kept {
+    csv: Option<CsvTable>,
+    points: Vec<Point>,
+    flushed: Instant,
+}
+
+impl Kept {
+    fn flush_when_due(&mut self) {
+        if let Some(csv) = &mut self.csv
+            && self.flushed.elapsed() >= super::campaign::FLUSH_EVERY - ordered::IDLE_EVERY
+        {
+            csv.flush();
+            self.flushed = Instant::now();
+        }
+    }
+}
+
+impl ordered::Sink<Point> for Kept {
+    fn deliver(&mut self, point: Point) {
+        if let Some(csv) = &mut self.csv {
+            write_row(csv, &point);
+        }
+        self.points.push(point);
+        self.flush_when_due();
+    }
+
+    fn idle(&mut self) {
+        self.flush_when_due();
+    }
 }
 
 fn value_text(v: &toml::Value) -> String {

@@ -56,6 +56,16 @@ impl CsvTable {
         }
     }
 
+    /// Writes what is buffered to the file now, so that a reader (or a kill) finds every
+    /// row so far; an error is kept for `finish`, as a row's is.
+    pub fn flush(&mut self) {
+        if self.error.is_none()
+            && let Err(e) = self.out.flush()
+        {
+            self.error = Some(e);
+        }
+    }
+
     /// Writes what is buffered; the first error of the whole table, if there was one.
     pub fn finish(&mut self) -> std::io::Result<()> {
         if let Some(e) = self.error.take() {
