@@ -7,7 +7,8 @@ use std::io::IsTerminal;
 use crate::cli::{Cli, Command, LawArgs, RunArgs};
 use crate::run::{campaign, check, compare, compare_models, headless, law_check, report, summarize, sweep};
 use crate::session::law::LawOptions;
-use crate::session::options::{CampaignOptions, ConsoleOptions, OutputOptions, SweepOptions};
+use crate::session::options::{ConsoleOptions, OutputOptions, Shard, SweepOptions};
+use crate::session::scheduler::ShardSpec;
 use descent_scenario::Briefing;
 
 use crate::session::{Failure, Outcome, campaign_case, load_journal, load_scenario, print, say};
@@ -51,7 +52,8 @@ pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
         Some(Command::Mc(args)) => {
             let law = law_options(&args.law)?;
             let scenario = load_with_law(&args.scenario.scenario, &args.scenario.set, &law)?;
-            campaign::run(scenario, &CampaignOptions::from(&args), &law)
+            let shard = resolve_shard(args.shard)?;
+            campaign::run(scenario, &args.campaign_options(shard), &law)
         }
         Some(Command::Sweep(args)) => {
             let law = law_options(&args.law)?;
@@ -72,6 +74,17 @@ pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
 }
 
 /// The external law the flags ask for (a bad address is a usage error).
+/// `--shard`, read from the scheduler's environment for `auto` (saying which it used).
+fn resolve_shard(spec: Option<ShardSpec>) -> Result<Option<Shard>, Failure> {
+    let Some(spec) = spec else { return Ok(None) };
+    let (shard, source) =
+        spec.resolve(|name| std::env::var(name).ok()).map_err(|e| Failure::setup(anyhow::anyhow!(e)))?;
+    if let Some(source) = source {
+        say(&source);
+    }
+    Ok(Some(shard))
+}
+
 fn law_options(args: &LawArgs) -> Result<LawOptions, Failure> {
     args.options().map_err(|e| Failure::setup(anyhow::anyhow!(e)))
 }

@@ -11,6 +11,7 @@ use crate::session::law::{LawAddress, LawOptions};
 use crate::session::options::{
     CampaignOptions, ConsoleOptions, OutputOptions, Range, RecordOptions, Shard, SweepOptions,
 };
+use crate::session::scheduler::ShardSpec;
 use descent_core::control::external::FaultPolicy;
 
 #[derive(Debug, Parser)]
@@ -190,9 +191,10 @@ pub struct McArgs {
     /// Write one row per run (sorted by run index) with every dispersed value and outcome
     #[arg(long, value_name = "PATH")]
     pub csv: Option<PathBuf>,
-    /// Run only the I-th of N contiguous blocks of the run indices (1-based)
-    #[arg(long, value_name = "I/N")]
-    pub shard: Option<Shard>,
+    /// Run only the I-th of N contiguous blocks of the run indices (1-based); `auto` reads it
+    /// from a Slurm, Kubernetes or AWS Batch array job (`auto/N` where the count is not exported)
+    #[arg(long, value_name = "I/N|auto")]
+    pub shard: Option<ShardSpec>,
     /// Record the K worst runs as .rrd files in recordings/
     #[arg(long, value_name = "K", default_value_t = 0)]
     pub record_worst: usize,
@@ -359,13 +361,15 @@ impl From<&RunArgs> for ConsoleOptions {
     }
 }
 
-impl From<&McArgs> for CampaignOptions {
-    fn from(args: &McArgs) -> Self {
-        Self {
+impl McArgs {
+    /// The campaign these arguments ask for, with the shard `--shard` resolved to.
+    pub fn campaign_options(&self, shard: Option<Shard>) -> CampaignOptions {
+        let args = self;
+        CampaignOptions {
             runs: args.runs,
             seed: args.seed,
             jobs: args.jobs,
-            shard: args.shard,
+            shard,
             csv: args.csv.clone(),
             record_worst: args.record_worst,
             min_pass_rate: args.min_pass_rate,

@@ -401,3 +401,53 @@ fn a_finished_row_is_in_the_file_within_a_second_while_later_runs_fly() {
     assert!(child.wait().unwrap().success());
     assert_eq!(rows_now(), 3);
 }
+
+#[test]
+fn shard_auto_reads_the_scheduler_and_flies_the_same_block_as_the_explicit_shard() {
+    let dir = tempfile::tempdir().unwrap();
+    let (explicit, _) = mc(dir.path(), &["--shard", "3/4"]);
+    let csv = dir.path().join("auto.csv");
+    let scheduler_vars =
+        ["SLURM_ARRAY_TASK_ID", "SLURM_ARRAY_TASK_MIN", "SLURM_ARRAY_TASK_COUNT", "SLURM_ARRAY_TASK_STEP"];
+    let mut cmd = descent(dir.path());
+    for var in scheduler_vars.iter().chain(&["JOB_COMPLETION_INDEX", "AWS_BATCH_JOB_ARRAY_INDEX"]) {
+        cmd.env_remove(var);
+    }
+    // --array=10-16:2 of four tasks: task 14 is the third.
+    let out = cmd
+        .args([
+            "mc",
+            "bakry2022-dispersed",
+            "--runs",
+            "12",
+            "--seed",
+            "7",
+            "--quiet",
+            "--shard",
+            "auto",
+            "--csv",
+        ])
+        .arg(&csv)
+        .args(SHORT)
+        .envs([
+            ("SLURM_ARRAY_TASK_ID", "14"),
+            ("SLURM_ARRAY_TASK_MIN", "10"),
+            ("SLURM_ARRAY_TASK_COUNT", "4"),
+        ])
+        .env("SLURM_ARRAY_TASK_STEP", "2")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.contains("shard 3/4 from SLURM_ARRAY_TASK_ID=14"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), explicit);
+    // With nothing set, auto is refused before any flight.
+    let mut cmd = descent(dir.path());
+    for var in scheduler_vars.iter().chain(&["JOB_COMPLETION_INDEX", "AWS_BATCH_JOB_ARRAY_INDEX"]) {
+        cmd.env_remove(var);
+    }
+    cmd.args(["mc", "bakry2022-dispersed", "--runs", "12", "--shard", "auto"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("none of SLURM_ARRAY_TASK_ID"));
+}

@@ -13,6 +13,7 @@ pub mod options;
 pub mod outcome;
 pub mod outputs;
 pub mod say;
+pub mod scheduler;
 pub mod wire;
 
 pub use debrief::Debrief;
