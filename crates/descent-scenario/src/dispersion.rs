@@ -267,13 +267,99 @@ fn collect(
             collect(inner, &key, scenario, out, problems);
             continue;
         }
-        match leaf(&key, inner, scenario) {
+        match leaf(&key, inner, scenario).and_then(|spread| within_rule(&key, spread, scenario)) {
             Ok(spread) => {
                 out.keys.insert(key, spread);
             }
             Err(message) => problems.push(problem(&key, message.0)),
         }
     }
+}
+
+/// The most probability a normal spread may put outside what its key accepts.
+pub const MAX_PROBABILITY_OUTSIDE_RULE: f64 = 1e-6;
+
+/// Below this, a tail's probability is not looked at more closely.
+const NEGLIGIBLE_TAIL: f64 = 1e-9;
+
+/// The spread, if every value it can draw is one its key accepts (the key's own rule, with
+/// the other keys at their nominal values): a uniform's whole range, a normal but for at most
+/// [`MAX_PROBABILITY_OUTSIDE_RULE`]. What a key accepts is taken to be an interval around its
+/// nominal value, so the ends (and, for a normal, where its tails leave the rule) decide.
+fn within_rule(key: &str, spread: Spread, scenario: &Scenario) -> Result<Spread, DispersionError> {
+    let path = KeyPath::parse(key)?;
+    let refusal = |x: f64| accepts(scenario, &path, x).err();
+    match spread {
+        Spread::Uniform { min, max } => {
+            // The rule's message starts with the value it refused.
+            if let Some(why) = [min, max].into_iter().find_map(refusal) {
+                return Err(DispersionError(format!(
+                    "the range [{min}, {max}] goes outside what the key accepts: {why}"
+                )));
+            }
+        }
+        Spread::Normal { mean, sigma, min, max } if sigma > 0.0 => {
+            if let Some(why) = refusal(mean) {
+                return Err(DispersionError(format!(
+                    "the mean {mean} is not a value the key accepts: {why}"
+                )));
+            }
+            let (lo, hi) = truncation_cdf(mean, sigma, min, max);
+            let quantile = |p: f64| {
+                (mean + sigma * normal::inverse_cdf((lo + p * (hi - lo)).clamp(1e-300, 1.0 - 1e-16)))
+                    .clamp(min.unwrap_or(f64::NEG_INFINITY), max.unwrap_or(f64::INFINITY))
+            };
+            let kept = |x: f64| (normal::cdf((x - mean) / sigma) - lo) / (hi - lo);
+            let mut outside = 0.0;
+            let mut first_refused = None;
+            for far in [quantile(NEGLIGIBLE_TAIL), quantile(1.0 - NEGLIGIBLE_TAIL)] {
+                let Some(why) = refusal(far) else { continue };
+                let edge = rule_edge(|x| refusal(x).is_none(), mean, far);
+                outside += if far < mean { kept(edge) } else { 1.0 - kept(edge) };
+                first_refused.get_or_insert(why);
+            }
+            if outside > MAX_PROBABILITY_OUTSIDE_RULE
+                && let Some(why) = first_refused
+            {
+                return Err(DispersionError(format!(
+                    "{outside:.1e} of the normal's probability falls outside what the key accepts \
+                     (at most {MAX_PROBABILITY_OUTSIDE_RULE:e}), e.g. {why}; truncate it with \
+                     `min` and `max`"
+                )));
+            }
+        }
+        Spread::Normal { .. } => {}
+    }
+    Ok(spread)
+}
+
+/// Whether the scenario accepts `value` at `key` (why not, if it does not).
+fn accepts(scenario: &Scenario, key: &KeyPath, value: f64) -> Result<(), String> {
+    let set =
+        Override { path: key.clone(), value: toml::Value::Float(value), text: format!("{key}={value}") };
+    match super::validate::rebuild(scenario, set) {
+        Ok(_) => Ok(()),
+        Err(ScenarioError::Invalid { problems, .. }) => {
+            Err(problems.first().map_or_else(String::new, |p| p.message.clone()))
+        }
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+/// Where, between `inside` (accepted) and `outside` (refused), the rule's edge lies.
+fn rule_edge(accepted: impl Fn(f64) -> bool, mut inside: f64, mut outside: f64) -> f64 {
+    for _ in 0..60 {
+        let middle = 0.5 * (inside + outside);
+        if middle == inside || middle == outside {
+            break;
+        }
+        if accepted(middle) {
+            inside = middle;
+        } else {
+            outside = middle;
+        }
+    }
+    inside
 }
 
 fn number(table: &toml::Table, name: &str) -> Result<Option<f64>, DispersionError> {
@@ -447,6 +533,35 @@ mod tests {
             let error = parse(spec).unwrap_err();
             assert!(error.0.contains(expected), "{spec}: {error}");
         }
+    }
+
+    #[test]
+    fn spreads_that_draw_values_their_key_refuses_are_refused_at_load() {
+        for (spec, expected) in [
+            ("end.max_time_s = { uniform = { min = -1, max = 0 } }", "goes outside what the key accepts: -1"),
+            ("vehicle.mass_kg = { uniform = { min = -10, max = 10 } }", "-10: must be > 0"),
+            ("integrator.step_s = { uniform = { min = 0, max = 1e-9 } }", "0: must be >= 1e-9"),
+            ("entry.alpha_rad = { uniform = { min = 3, max = 4 } }", "4: must be within [0, π]"),
+            ("vehicle.mass_kg = { normal = { sigma = 2000.0 } }", "truncate it"),
+            ("vehicle.mass_kg = { normal = { mean = -5.0, sigma = 1.0, min = -6.0 } }", "the mean -5"),
+        ] {
+            let error = parse(spec).unwrap_err();
+            assert!(error.0.contains(expected), "{spec}: {error}");
+        }
+        // Inside the rule, or outside it with less than 1e-6 of the probability: accepted.
+        let mass = nominal("vehicle.mass_kg", &scenario_with("").unwrap()).unwrap();
+        for spec in [
+            "entry.velocity_m_s = { normal = { sigma = 20.0 } }".to_string(),
+            "vehicle.mass_kg = { normal = { sigma = 2000.0, min = 1.0 } }".to_string(),
+            "entry.alpha_rad = { uniform = { min = 0, max = 3.14 } }".to_string(),
+            // 4.9 σ from zero: 4.8e-7 of the probability is at masses <= 0.
+            format!("vehicle.mass_kg = {{ normal = {{ sigma = {} }} }}", mass / 4.9),
+        ] {
+            assert!(parse(&spec).is_ok(), "{spec}: {:?}", parse(&spec).err());
+        }
+        // 4.7 σ: 1.3e-6 falls outside.
+        let spec = format!("vehicle.mass_kg = {{ normal = {{ sigma = {} }} }}", mass / 4.7);
+        assert!(parse(&spec).unwrap_err().0.contains("1.3e-6"), "{spec}");
     }
 
     #[test]
