@@ -764,3 +764,27 @@ fn run_help_documents_the_campaign_case_and_drill_flags() {
             .and(predicate::str::contains("Exit codes:")),
     );
 }
+
+#[test]
+fn a_replay_that_fails_says_failed_with_its_error_in_the_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("refused.journal.toml");
+    descent()
+        .args(["sim", "bakry2022", "--quiet", "--no-record", "--set", "end.max_time_s=3", "--journal"])
+        .arg(arg(&path))
+        .assert()
+        .code(predicate::in_iter([0, 1]));
+    // A manual pulse while the Bellman law flies: the replay refuses it at t = 1 s.
+    let text = std::fs::read_to_string(&path).unwrap();
+    let fire = r#"command = [{ t_ns = 1000000000, action = "fire", jet = "roll+", duration_ns = 5000000 }]"#;
+    assert!(text.contains("\ncommand = []\n"));
+    std::fs::write(&path, text.replacen("\ncommand = []\n", &format!("\n{fire}\n"), 1)).unwrap();
+    let out = descent().args(["replay", "--json", "--no-record"]).arg(arg(&path)).output().unwrap();
+    let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert_eq!(out.status.code(), Some(3), "{stderr}");
+    let summary: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(summary["end_reason"], "failed", "{stdout}");
+    let error = summary["error"].as_str().unwrap_or_default();
+    assert!(error.contains("the journal does not replay at t = 1 s") && error.contains("manual"), "{error}");
+    assert!(stderr.contains("the journal does not replay"), "{stderr}");
+}

@@ -346,3 +346,47 @@ fn values_that_used_to_be_silently_accepted_are_refused() {
     let files: Vec<_> = std::fs::read_dir(dir.path().join("recordings")).expect("recordings").collect();
     assert_eq!(files.len(), 1);
 }
+
+/// Starts `descent ARGS` with SIGINT ignored, as a script's background job starts, waits
+/// `after`, sends SIGINT and returns how long the exit took and its code.
+#[cfg(unix)]
+fn interrupt_after(args: &[&str], after: Duration) -> (Duration, Option<i32>) {
+    let dir = tempfile::tempdir().expect("a temp folder");
+    let binary = assert_cmd::cargo::cargo_bin("descent");
+    let child = Process::new("sh")
+        .arg("-c")
+        .arg("trap '' INT; exec \"$0\" \"$@\"")
+        .arg(binary)
+        .args(args)
+        .current_dir(dir.path())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("starts");
+    std::thread::sleep(after);
+    let sent = Instant::now();
+    assert!(Process::new("kill").args(["-INT", &child.id().to_string()]).status().expect("kill").success());
+    let out = child.wait_with_output().expect("ends");
+    (sent.elapsed(), out.status.code())
+}
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_stops_within_a_fraction_of_a_second_at_a_nanosecond_step() {
+    let tiny = ["--set", "integrator.step_s=1e-9"];
+    for (what, args) in [
+        ("sim on the paper model", vec!["sim", "bakry2022", "--quiet", "--no-record"]),
+        (
+            "sim on the rigid body",
+            vec!["sim", "bakry2022", "--quiet", "--no-record", "--set", "attitude.model=rigid_body"],
+        ),
+        ("mc", vec!["mc", "bakry2022-dispersed", "--runs", "100", "--jobs", "2", "--quiet"]),
+    ] {
+        let args: Vec<&str> = args.into_iter().chain(tiny).collect();
+        let (took, code) = interrupt_after(&args, Duration::from_millis(1500));
+        assert_eq!(code, Some(130), "{what}");
+        // 50 ms of flight were checked at a time: 2.4 s to stop on the paper model, 15 s on
+        // the rigid body, 25-30 s in mc. Now 20 000 steps at most: about 15 ms here.
+        assert!(took < Duration::from_millis(300), "{what}: Ctrl-C took {took:?}");
+    }
+}

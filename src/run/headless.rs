@@ -87,8 +87,9 @@ pub fn fly(scenario: Scenario, output: &OutputOptions, launch: Launch<'_>) -> Re
     while flight.sim().is_running() {
         let target = flight.sim().t_ns().saturating_add(ticks(PROGRESS_S));
         if let Err(e) = flight.advance_to(target, &interrupt) {
+            // The summary says the flight failed, and why, as the exit code does.
+            flight.fail_replay(e.to_string());
             journal_error = Some(e);
-            flight.interrupt();
         }
         progress.set_position(altitude_progress(&flight));
     }

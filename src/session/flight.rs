@@ -25,8 +25,12 @@ use descent_scenario::journal::{Journal, JournalError};
 pub const NO_REWIND_WITH_A_LAW: &str =
     "a flight with an external law cannot go back: the law would have to fly it again from its start";
 
-/// Simulated time between two looks at the interrupt.
+/// Simulated time between two looks at the interrupt, at the most.
 const CHUNK_S: f64 = 0.05;
+
+/// Steps between two looks at the interrupt, at the most: at a 1 ns step 50 ms of flight
+/// are 50 million steps (seconds of computing), 20 000 are a few milliseconds at any step.
+const CHUNK_STEPS: f64 = 20_000.0;
 
 /// A journal file kept up to date as the flight goes (the console's).
 struct JournalFile {
@@ -191,9 +195,9 @@ impl<V: Observer> Flight<V> {
     /// interrupt. A journal that does not fit the flight stops being replayed and is the
     /// error (the flight itself goes on: the caller decides).
     pub fn advance_to(&mut self, target_ns: i64, interrupt: &Interrupt) -> Result<&Status, JournalError> {
-        let chunk_ns = ticks(CHUNK_S);
         self.apply_due()?;
         while self.sim.is_running() && self.sim.t_ns() < target_ns {
+            let chunk_ns = ticks((CHUNK_STEPS * self.sim.stepper().current_step_s()).min(CHUNK_S)).max(1);
             let mut goal = target_ns.min(self.sim.t_ns().saturating_add(chunk_ns));
             if let Some(next) = self.replayer.as_ref().and_then(Replayer::next_tick) {
                 goal = goal.min(next);
@@ -270,6 +274,12 @@ impl<V: Observer> Flight<V> {
     pub fn interrupt(&mut self) {
         let mut feed = (&mut self.view, &mut self.recorders);
         self.sim.interrupt(&mut feed);
+    }
+
+    /// Ends the flight where it stands as failed: its journal cannot be replayed further.
+    pub fn fail_replay(&mut self, message: String) {
+        let mut feed = (&mut self.view, &mut self.recorders);
+        self.sim.fail_replay(message, &mut feed);
     }
 
     /// Ends the flight where it stands because the operator quit (journaled as a quit, so

@@ -206,7 +206,8 @@ impl JetBank {
         if jet.fault != JetFault::Nominal || on_ns <= 0 {
             return false;
         }
-        let end = t_ns + on_ns;
+        // Saturating: a journal may ask for a pulse as long as the clock goes (i64::MAX ns).
+        let end = t_ns.saturating_add(on_ns);
         // A manual pulse on top of one in progress extends it.
         jet.pulse_end_ns = Some(jet.pulse_end_ns.map_or(end, |current| current.max(end)));
         jet.pulses += 1;

@@ -146,4 +146,7 @@ impl<S: Reconfigurable> AnySim<S> {
     pub fn fail_output<O: Observer + ?Sized>(&mut self, message: String, observer: &mut O) {
         on_model!(self, sim => sim.fail_output(message, observer))
     }
+    pub fn fail_replay<O: Observer + ?Sized>(&mut self, message: String, observer: &mut O) {
+        on_model!(self, sim => sim.fail_replay(message, observer))
+    }
 }

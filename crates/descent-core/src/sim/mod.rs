@@ -57,6 +57,9 @@ pub enum SimError {
     /// The external law failed and `--law-fault abort` ends the flight there.
     #[error("the external law failed at t = {time_s} s: {reason}")]
     LawFault { time_s: f64, reason: String },
+    /// A journal being replayed could not go on (a command its flight refuses).
+    #[error("the journal does not replay at t = {time_s} s: {message}")]
+    Replay { time_s: f64, message: String },
 }
 
 /// Where a run stands.
@@ -299,6 +302,16 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         self.ensure_started(observer);
         if self.status == Status::Running {
             let error = SimError::Output { time_s: self.time_s(), message };
+            self.finish(Status::Failed(error), observer);
+        }
+    }
+
+    /// Ends the run as failed because the journal it replays cannot go on (the driver's
+    /// call: the journal is the driver's).
+    pub fn fail_replay<O: Observer + ?Sized>(&mut self, message: String, observer: &mut O) {
+        self.ensure_started(observer);
+        if self.status == Status::Running {
+            let error = SimError::Replay { time_s: self.time_s(), message };
             self.finish(Status::Failed(error), observer);
         }
     }

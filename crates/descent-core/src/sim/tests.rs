@@ -232,6 +232,16 @@ fn commands_take_effect_at_the_boundary_and_are_journaled() {
 }
 
 #[test]
+fn a_pulse_as_long_as_the_clock_goes_stays_on_instead_of_wrapping() {
+    let mut sim = PaperSim::new(scenario(|c| c.end.max_time_ns = ticks(20.0)));
+    sim.advance_to(ticks(5.0), &mut ());
+    sim.apply(Command::SetControl(ControlMode::Manual), &mut ()).unwrap();
+    sim.apply(Command::Fire { jet: JetId::RollPlus, duration_ns: i64::MAX }, &mut ()).unwrap();
+    sim.advance_to(ticks(10.0), &mut ());
+    assert!(sim.jets().get(JetId::RollPlus).is_on(), "still firing 5 s later");
+}
+
+#[test]
 fn manual_pulses_are_refused_outside_manual_mode() {
     let mut sim = PaperSim::new(scenario(|_| {}));
     let err = sim.apply(Command::Fire { jet: JetId::RollPlus, duration_ns: 1000 }, &mut ()).unwrap_err();
