@@ -570,8 +570,13 @@ fn the_deadband_law_flies_and_has_no_averaged_prediction() {
 
 #[test]
 fn deadband_keys_are_range_checked_and_unknown_ones_refused() {
-    let cases: [(&[&str], &str); 4] = [
+    let cases: [(&[&str], &str); 5] = [
         (&["control.deadband.alpha_inner_rad=0.5"], "must be at most control.deadband.alpha_outer_rad"),
+        // A value the scenario does not give obeys the rule an explicit one does.
+        (
+            &["criteria.settle_alpha_rad=0"],
+            "control.deadband.alpha_outer_rad: 0 (not given: taken from criteria.settle_alpha_rad",
+        ),
         (&["control.deadband.alpha_outer_rad=-1"], "must be > 0"),
         (&["control.deadband.omega_x_rate_gain_s=\"x\""], "expected a number"),
         (&["control.deadband.alpha_outr_rad=0.1"], "unknown key"),

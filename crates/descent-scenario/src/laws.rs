@@ -61,6 +61,9 @@ pub(super) fn check(doc: &toml::Table, c: &mut Checker) -> LawValues {
 /// One parameter's value: from the document, or its fallback.
 fn read(doc: &toml::Table, parameter: &Parameter, done: &LawValues, c: &mut Checker) -> Option<f64> {
     let key = path(parameter.key);
+    // Where a value the scenario does not give comes from, for the message if it breaks
+    // the rule: a fallback obeys the same rule as an explicit value.
+    let mut derived_from = None;
     let value = match doc::get(doc, &key) {
         Some(toml::Value::Float(v)) => *v,
         Some(toml::Value::Integer(v)) => *v as f64,
@@ -76,7 +79,9 @@ fn read(doc: &toml::Table, parameter: &Parameter, done: &LawValues, c: &mut Chec
             Fallback::Value(v) => v,
             Fallback::Scaled { key: source, factor } => {
                 let base = if done.contains(source) { Some(done.get(source)) } else { number(doc, source) };
-                return base.map(|v| v * factor);
+                derived_from =
+                    Some(if factor == 1.0 { source.to_string() } else { format!("{factor} × {source}") });
+                base? * factor
             }
         },
     };
@@ -84,11 +89,15 @@ fn read(doc: &toml::Table, parameter: &Parameter, done: &LawValues, c: &mut Chec
         Rule::Positive => (value > 0.0, "> 0"),
         Rule::NonNegative | Rule::NonNegativeAtMost(_) => (value >= 0.0, ">= 0"),
     };
+    let shown = match &derived_from {
+        Some(source) => format!("{value} (not given: taken from {source}; give `{}`)", parameter.key),
+        None => value.to_string(),
+    };
     if !value.is_finite() {
-        c.problem(&key, format!("{value} is not a finite number"));
+        c.problem(&key, format!("{shown} is not a finite number"));
         None
     } else if !ok {
-        c.problem(&key, format!("{value}: must be {rule}"));
+        c.problem(&key, format!("{shown}: must be {rule}"));
         None
     } else {
         Some(value)
