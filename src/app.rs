@@ -8,6 +8,7 @@ use crate::cli::{Cli, Command, LawArgs, RunArgs};
 use crate::run::{campaign, check, compare, compare_models, headless, law_check, report, summarize, sweep};
 use crate::session::law::LawOptions;
 use crate::session::options::{ConsoleOptions, OutputOptions, Shard, SweepOptions};
+use crate::session::outputs;
 use crate::session::scheduler::ShardSpec;
 use descent_scenario::Briefing;
 
@@ -36,6 +37,9 @@ pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
         Some(Command::Compare(args)) => {
             let scenario = load_scenario(&args.scenario.scenario, &args.scenario.set)?;
             if args.models {
+                if let Some(csv) = &args.csv {
+                    outputs::refuse_overwriting(&scenario, &[], &[("--csv", csv)])?;
+                }
                 compare_models::run(&scenario, args.json, args.csv.as_deref())
             } else {
                 compare::run(&scenario, args.json)
@@ -44,6 +48,12 @@ pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
         Some(Command::Replay(args)) => {
             let (scenario, replayer) = load_journal(&args.journal)?;
             let output = OutputOptions::from(&args.output);
+            let named: Vec<(&str, &std::path::Path)> =
+                [("--csv", &output.csv), ("--record", &output.recording.record)]
+                    .into_iter()
+                    .filter_map(|(flag, path)| Some((flag, path.as_deref()?)))
+                    .collect();
+            outputs::refuse_overwriting(&scenario, &[&args.journal], &named)?;
             match &args.verify_law {
                 Some(command) => law_check::verify(scenario, replayer, &output, command),
                 None => headless::replay(scenario, replayer, &output),

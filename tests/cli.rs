@@ -793,3 +793,49 @@ fn a_replay_that_fails_says_failed_with_its_error_in_the_summary() {
     assert!(error.contains("the journal does not replay at t = 1 s") && error.contains("manual"), "{error}");
     assert!(stderr.contains("the journal does not replay"), "{stderr}");
 }
+
+#[test]
+fn no_command_overwrites_its_own_inputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = include_str!("../scenarios/bakry2022-dispersed.toml");
+    let table = include_str!("../scenarios/atmospheres/mars_gram_2010_nominal.csv");
+    std::fs::create_dir(dir.path().join("atmospheres")).unwrap();
+    std::fs::write(dir.path().join("d.toml"), scenario).unwrap();
+    std::fs::write(dir.path().join("atmospheres/mars_gram_2010_nominal.csv"), table).unwrap();
+    let journal = dir.path().join("j.journal.toml");
+    descent()
+        .args(["sim", "bakry2022", "--quiet", "--no-record", "--set", "end.max_time_s=1", "--journal"])
+        .arg(arg(&journal))
+        .assert()
+        .code(predicate::in_iter([0, 1]));
+    let journal_text = std::fs::read_to_string(&journal).unwrap();
+    let cases: [&[&str]; 7] = [
+        &["mc", "d.toml", "--runs", "2", "--csv", "d.toml"],
+        &["mc", "d.toml", "--runs", "2", "--csv", "./atmospheres/../d.toml"],
+        &["mc", "d.toml", "--runs", "2", "--csv", "atmospheres/mars_gram_2010_nominal.csv"],
+        &["sweep", "d.toml", "--set-range", "control.a_alpha=1,2", "--csv", "d.toml"],
+        &["compare", "d.toml", "--models", "--csv", "d.toml"],
+        &["replay", "j.journal.toml", "--csv", "j.journal.toml"],
+        &["replay", "j.journal.toml", "--record", "./j.journal.toml"],
+    ];
+    for args in cases {
+        let out = descent().current_dir(dir.path()).args(args).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains("would overwrite the run's input"), "{args:?}: {stderr}");
+    }
+    assert_eq!(std::fs::read_to_string(dir.path().join("d.toml")).unwrap(), scenario);
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("atmospheres/mars_gram_2010_nominal.csv")).unwrap(),
+        table
+    );
+    assert_eq!(std::fs::read_to_string(&journal).unwrap(), journal_text);
+    // An output that cannot be written is refused before the flights, not after them.
+    std::fs::create_dir(dir.path().join("a-folder")).unwrap();
+    let out = descent()
+        .current_dir(dir.path())
+        .args(["compare", "d.toml", "--models", "--csv", "a-folder"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+}

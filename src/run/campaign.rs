@@ -141,6 +141,7 @@ pub fn run(base: Scenario, campaign: &CampaignOptions, law: &LawOptions) -> Resu
     let range = campaign.shard.map_or(0..campaign.runs, |s| s.range(campaign.runs));
     let csv = match &campaign.csv {
         Some(path) => {
+            crate::session::outputs::refuse_overwriting(&base, &[], &[("--csv", path)])?;
             let id = campaign_id(&base, &dispersions, campaign);
             let external = base.config.control.mode == descent_core::control::ControlMode::External;
             Some(CsvOut::create(path, &dispersions, &id, external).map_err(Failure::setup)?)

@@ -63,7 +63,10 @@ pub fn run(base: Scenario, options: &SweepOptions, law: &LawOptions) -> Result<O
         })
         .collect::<Result<_, _>>()?;
     let out = match &options.csv {
-        Some(path) => Some(open_csv(path, ranges).map_err(Failure::setup)?),
+        Some(path) => {
+            crate::session::outputs::refuse_overwriting(&base, &[], &[("--csv", path)])?;
+            Some(open_csv(path, ranges).map_err(Failure::setup)?)
+        }
         None => None,
     };
     interrupt::install();

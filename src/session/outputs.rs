@@ -79,9 +79,22 @@ fn same_file(a: &Path, b: &Path) -> bool {
 
 /// Refuses an output that names one of the run's inputs or another output.
 fn check_no_overwrite(scenario: &Scenario, outputs: &[(&str, &Path)]) -> Result<(), Failure> {
+    refuse_overwriting(scenario, &[], outputs)
+}
+
+/// Refuses (exit 2, before any file is truncated) an output that names one of the run's
+/// inputs (the scenario file, its atmosphere table, and `more_inputs`: a journal being
+/// replayed) or another output, by whatever path it is given.
+pub fn refuse_overwriting(
+    scenario: &Scenario,
+    more_inputs: &[&Path],
+    outputs: &[(&str, &Path)],
+) -> Result<(), Failure> {
+    let inputs: Vec<PathBuf> =
+        scenario.input_files().into_iter().chain(more_inputs.iter().map(|p| p.to_path_buf())).collect();
     for (i, (flag, path)) in outputs.iter().enumerate() {
-        for input in scenario.input_files() {
-            if same_file(path, &input) {
+        for input in &inputs {
+            if same_file(path, input) {
                 return Err(Failure::setup(anyhow::anyhow!(
                     "the {flag} output {} would overwrite the run's input {}",
                     path.display(),
