@@ -839,3 +839,52 @@ fn no_command_overwrites_its_own_inputs() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+#[test]
+fn journal_times_are_checked_each_with_its_own_message() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("times.journal.toml");
+    descent()
+        .args(["sim", "bakry2022", "--quiet", "--no-record", "--set", "end.max_time_s=3", "--journal"])
+        .arg(arg(&path))
+        .assert()
+        .code(predicate::in_iter([0, 1]));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let top = |line: &str| text.replacen("version = 1\n", &format!("version = 1\n{line}\n"), 1);
+    let commands = |list: &str| text.replacen("\ncommand = []\n", &format!("\ncommand = [{list}]\n"), 1);
+    let cases = [
+        (top("interrupted_at_ns = -1"), 2, "interrupted_at_ns = -1: a time before the flight's start"),
+        (top("quit_at_ns = -7"), 2, "quit_at_ns = -7"),
+        (top("quit_at_ns = 5\ninterrupted_at_ns = 6"), 2, "a flight ends once"),
+        (
+            text.replacen("rewind = []", "rewind = [{ from_ns = 5, to_ns = 10, discarded = 0 }]", 1),
+            2,
+            "rewind 0",
+        ),
+        (
+            text.replacen("rewind = []", "rewind = [{ from_ns = 5, to_ns = -1, discarded = 0 }]", 1),
+            2,
+            "rewind 0",
+        ),
+        (
+            commands(r#"{ t_ns = -5, action = "mark", note = "early" }"#),
+            2,
+            "a time before the flight's start",
+        ),
+        // Marks at 1 s and at 10 s, after the 3 s flight's end: the second is not dropped unseen.
+        (
+            commands(
+                r#"{ t_ns = 1000000000, action = "mark", note = "a" }, { t_ns = 10000000000, action = "mark", note = "b" }"#,
+            ),
+            3,
+            "command 1 (t = 10000000000 ns): comes after the flight's end",
+        ),
+    ];
+    for (edited, code, says) in cases {
+        std::fs::write(&path, &edited).unwrap();
+        let out = descent().args(["replay", "--no-record"]).arg(arg(&path)).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(code), "{says}: {stderr}");
+        assert!(stderr.contains(says), "{says}: {stderr}");
+    }
+}

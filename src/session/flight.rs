@@ -210,6 +210,7 @@ impl<V: Observer> Flight<V> {
                 self.interrupt();
             }
         }
+        self.check_nothing_left_to_replay()?;
         Ok(self.sim.status())
     }
 
@@ -341,6 +342,18 @@ impl<V: Observer> Flight<V> {
     /// What went wrong with the journal file, for after the flight.
     pub fn notes(&self) -> &[String] {
         &self.notes
+    }
+
+    /// A flight that ended (not interrupted here) with journal commands still to apply: the
+    /// journal has commands after its own end, which would otherwise be dropped unseen.
+    fn check_nothing_left_to_replay(&mut self) -> Result<(), JournalError> {
+        if self.sim.is_running() || *self.sim.status() == Status::Ended(EndReason::Interrupted) {
+            return Ok(());
+        }
+        let Some((index, t_ns)) = self.replayer.as_ref().and_then(Replayer::unapplied) else { return Ok(()) };
+        self.replayer = None;
+        let message = format!("comes after the flight's end at t = {} ns", self.sim.t_ns());
+        Err(JournalError::Command { index, t_ns, message })
     }
 
     /// Applies the replayed journal's commands due now; drops the replayer on an error.

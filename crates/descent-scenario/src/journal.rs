@@ -355,6 +355,9 @@ impl Journal {
             .enumerate()
             .map(|(index, line)| {
                 let fail = |message: String| JournalError::Command { index, t_ns: line.t_ns, message };
+                if line.t_ns < 0 {
+                    return Err(fail("a time before the flight's start (t = 0)".into()));
+                }
                 if line.t_ns < previous {
                     return Err(fail("commands must be in time order".into()));
                 }
@@ -367,6 +370,7 @@ impl Journal {
     /// What replays the journal on a flight of its scenario: its commands at their ticks, the
     /// early stop (a quit, a signal) where the flown flight had one, and the end to check.
     pub fn replayer(&self) -> Result<Replayer, JournalError> {
+        self.check_times()?;
         let stop = self
             .quit_at_ns
             .map(|t| (t, EndReason::Quit))
@@ -384,6 +388,32 @@ impl Journal {
             })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Replayer::new(self.parsed_commands()?, stop, self.expected.clone()).with_law_tape(tape))
+    }
+}
+
+impl Journal {
+    /// The times a journal states beside its commands: an end at or after the start, one
+    /// end at most, and rewinds that go back from a time to an earlier one.
+    fn check_times(&self) -> Result<(), JournalError> {
+        let bad = |message: String| Err(JournalError::Format(message));
+        for (name, at) in [("quit_at_ns", self.quit_at_ns), ("interrupted_at_ns", self.interrupted_at_ns)] {
+            if let Some(t) = at.filter(|t| *t < 0) {
+                return bad(format!("{name} = {t}: a time before the flight's start (t = 0)"));
+            }
+        }
+        if self.quit_at_ns.is_some() && self.interrupted_at_ns.is_some() {
+            return bad("both quit_at_ns and interrupted_at_ns: a flight ends once".into());
+        }
+        for (index, rewind) in self.rewinds.iter().enumerate() {
+            let Rewind { from_ns, to_ns, .. } = *rewind;
+            if to_ns < 0 || from_ns < to_ns {
+                return bad(format!(
+                    "rewind {index}: from_ns = {from_ns}, to_ns = {to_ns}: a rewind goes back from a \
+                     time to an earlier one, at or after the start (t = 0)"
+                ));
+            }
+        }
+        Ok(())
     }
 }
 

@@ -113,6 +113,11 @@ impl Replayer {
         Self { commands: commands.to_vec(), next: 0, stop: None, expected: None, law_tape: Vec::new() }
     }
 
+    /// The first command not applied yet (its index and tick), if any.
+    pub fn unapplied(&self) -> Option<(usize, i64)> {
+        self.commands.get(self.next).map(|(t_ns, _)| (self.next, *t_ns))
+    }
+
     /// Whether every command has been applied.
     pub fn is_done(&self) -> bool {
         self.next >= self.commands.len()
