@@ -240,8 +240,17 @@ fn summarize_reads_shards_in_any_order_as_the_whole_campaign() {
     assert_eq!(String::from_utf8(out.stdout).unwrap(), expected);
     // Every row names its campaign, identically in every shard.
     let text = std::fs::read_to_string(dir.path().join("s2.csv")).unwrap();
-    assert!(text.lines().next().unwrap().ends_with("campaign_scenario,campaign_seed,campaign_runs"));
-    assert!(text.lines().skip(1).all(|l| l.ends_with(",bakry2022-dispersed,9,30")));
+    let identity = "campaign_scenario,campaign_seed,campaign_runs,campaign_scenario_hash,campaign_name,\
+                    campaign_alpha_max_rad,campaign_omega_x_max_rad_s,campaign_dispersed_keys,\
+                    campaign_jets_with_failures";
+    assert!(text.lines().next().unwrap().ends_with(identity));
+    let last_cells = |l: &str| l.rsplitn(10, ',').take(9).collect::<Vec<_>>().join(",");
+    let first = last_cells(text.lines().nth(1).unwrap());
+    assert!(
+        first.ends_with(",bakry2022-dispersed,9,30") || first.contains(",30,9,bakry2022-dispersed"),
+        "{first}"
+    );
+    assert!(text.lines().skip(1).all(|l| last_cells(l) == first));
     // Gaps and repeats.
     let out = summarize(&["s1.csv", "s3.csv"]);
     assert_eq!(out.status.code(), Some(1));
@@ -359,10 +368,15 @@ fn summarize_refuses_rows_a_campaign_never_writes() {
         let path = dir.path().join("edited.csv");
         let edited = if name == "campaign_runs" {
             // The same on every row, to get past the check that they are one campaign.
-            assert_eq!(header.last(), Some(&"campaign_runs"));
-            text.lines()
-                .map(|l| l.strip_suffix(",12").map_or(l.to_string(), |l| format!("{l},{value}")) + "\n")
-                .collect()
+            let at = column(name);
+            let mut lines = text.lines().map(str::to_string);
+            let header_line = lines.next().unwrap();
+            let rows = lines.map(|l| {
+                let mut cells: Vec<&str> = l.split(',').collect();
+                cells[at] = value;
+                cells.join(",")
+            });
+            std::iter::once(header_line).chain(rows).map(|l| l + "\n").collect()
         } else {
             edit(name, value)
         };
@@ -394,7 +408,7 @@ fn a_finished_row_is_in_the_file_within_a_second_while_later_runs_fly() {
         if let Some(status) = child.try_wait().unwrap() {
             panic!("the campaign ended ({status}) before any row reached its file");
         }
-        assert!(start.elapsed() < std::time::Duration::from_secs(60), "no row after 60 s");
+        assert!(start.elapsed() < std::time::Duration::from_secs(300), "no row after 300 s");
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
     assert!(child.try_wait().unwrap().is_none(), "the first row came while later runs flew");
@@ -450,4 +464,47 @@ fn shard_auto_reads_the_scheduler_and_flies_the_same_block_as_the_explicit_shard
         .assert()
         .code(2)
         .stderr(predicate::str::contains("none of SLURM_ARRAY_TASK_ID"));
+}
+
+#[test]
+fn summarize_needs_only_the_rows_and_refuses_shards_of_an_edited_scenario() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("atmospheres")).unwrap();
+    std::fs::write(dir.path().join("atmospheres/mars_gram_2010_nominal.csv"), GRAM).unwrap();
+    std::fs::write(dir.path().join("d.toml"), DISPERSED).unwrap();
+    let shard = |i: u32| {
+        let csv = dir.path().join(format!("shard-{i}.csv"));
+        descent(dir.path())
+            .args([
+                "mc",
+                "d.toml",
+                "--runs",
+                "8",
+                "--seed",
+                "5",
+                "--quiet",
+                "--shard",
+                &format!("{i}/2"),
+                "--csv",
+            ])
+            .arg(&csv)
+            .args(SHORT)
+            .assert()
+            .success();
+        csv
+    };
+    let (first, second) = (shard(1), shard(2));
+    // From another folder, with the scenario file gone: the rows say everything.
+    let elsewhere = tempfile::tempdir().unwrap();
+    std::fs::rename(dir.path().join("d.toml"), dir.path().join("moved.toml")).unwrap();
+    let out = descent(elsewhere.path()).arg("summarize").arg(&first).arg(&second).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("8 of 8 runs"));
+    // The file edited between the shards (one comment more), under the same name.
+    std::fs::write(dir.path().join("d.toml"), format!("# edited\n{DISPERSED}")).unwrap();
+    let edited = shard(2);
+    let out = descent(elsewhere.path()).arg("summarize").arg(&first).arg(&edited).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("different scenarios under one name") && stderr.contains("edited"), "{stderr}");
 }

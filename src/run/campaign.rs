@@ -144,7 +144,10 @@ pub fn run(base: Scenario, campaign: &CampaignOptions, law: &LawOptions) -> Resu
             crate::session::outputs::refuse_overwriting(&base, &[], &[("--csv", path)])?;
             let id = campaign_id(&base, &dispersions, campaign);
             let external = base.config.control.mode == descent_core::control::ControlMode::External;
-            Some(CsvOut::create(path, &dispersions, &id, external).map_err(Failure::setup)?)
+            Some(
+                CsvOut::create(path, &dispersions, &id, &base.content_hash(), external)
+                    .map_err(Failure::setup)?,
+            )
         }
         None => None,
     };
@@ -354,9 +357,10 @@ struct CsvOut {
     table: CsvTable,
     keys: Vec<String>,
     jets: Vec<JetId>,
-    /// `campaign_scenario`, `campaign_seed`, `campaign_runs`: the same in every row and every
-    /// shard, so shards still concatenate and `descent summarize` can check they belong together.
-    campaign: [String; 3],
+    /// The campaign's identity (its scenario, seed, runs, content hash, criteria): the same
+    /// in every row and every shard, so shards still concatenate and `descent summarize`
+    /// can check they belong together and needs nothing but the rows.
+    campaign: [String; CAMPAIGN_COLUMNS.len()],
     /// The external law's name and version, in every row of a campaign that flies one.
     law: Option<[String; 2]>,
 }
@@ -364,8 +368,8 @@ struct CsvOut {
 /// The columns after the campaign's of a campaign flown by an external law.
 pub const LAW_COLUMNS: [&str; 2] = ["law_name", "law_version"];
 
-/// The columns after the outcomes that name the campaign.
-pub const CAMPAIGN_COLUMNS: [&str; 3] = ["campaign_scenario", "campaign_seed", "campaign_runs"];
+/// The columns after the outcomes that name the campaign (see `campaign_report::identity_cells`).
+pub const CAMPAIGN_COLUMNS: [&str; 9] = campaign_report::CAMPAIGN_COLUMNS;
 
 pub const OUTCOMES: [&str; 18] = [
     "end_reason",
@@ -393,6 +397,7 @@ impl CsvOut {
         path: &Path,
         dispersions: &Dispersions,
         id: &CampaignId,
+        scenario_hash: &str,
         external_law: bool,
     ) -> anyhow::Result<Self> {
         let jets: Vec<JetId> = dispersions.jets.keys().copied().collect();
@@ -409,7 +414,7 @@ impl CsvOut {
         }
         let table = CsvTable::create(path, header)
             .with_context(|| format!("cannot write CSV to {}", path.display()))?;
-        let campaign = [id.argument.clone(), id.seed.to_string(), id.planned_runs.to_string()];
+        let campaign = campaign_report::identity_cells(id, scenario_hash);
         let law = external_law.then(|| [String::new(), String::new()]);
         Ok(Self { table, keys: dispersions.keys.keys().cloned().collect(), jets, campaign, law })
     }

@@ -79,6 +79,57 @@ pub struct CampaignId {
     pub limits: Limits,
 }
 
+/// The columns of every campaign CSV row that say which campaign it is.
+pub const CAMPAIGN_COLUMNS: [&str; 9] = [
+    "campaign_scenario",
+    "campaign_seed",
+    "campaign_runs",
+    "campaign_scenario_hash",
+    "campaign_name",
+    "campaign_alpha_max_rad",
+    "campaign_omega_x_max_rad_s",
+    "campaign_dispersed_keys",
+    "campaign_jets_with_failures",
+];
+
+/// The cells of [`CAMPAIGN_COLUMNS`] for a campaign and its scenario's content hash.
+pub fn identity_cells(id: &CampaignId, scenario_hash: &str) -> [String; CAMPAIGN_COLUMNS.len()] {
+    [
+        id.argument.clone(),
+        id.seed.to_string(),
+        id.planned_runs.to_string(),
+        scenario_hash.to_string(),
+        id.name.clone(),
+        descent_record::shortest(id.limits.alpha_max_rad),
+        descent_record::shortest(id.limits.omega_x_max_rad_s),
+        id.dispersed_keys.to_string(),
+        id.jets_with_failures.to_string(),
+    ]
+}
+
+/// The campaign [`identity_cells`] wrote (the content hash is only compared).
+pub fn id_of_cells(cells: &[String; CAMPAIGN_COLUMNS.len()]) -> Result<CampaignId, String> {
+    let whole = |at: usize| {
+        cells[at]
+            .parse::<u64>()
+            .map_err(|_| format!("{} `{}` is not a whole number", CAMPAIGN_COLUMNS[at], cells[at]))
+    };
+    let limit = |at: usize| match cells[at].parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        _ => Err(format!("{} `{}` is not a finite number >= 0", CAMPAIGN_COLUMNS[at], cells[at])),
+    };
+    let count = |at: usize| whole(at).and_then(|n| usize::try_from(n).map_err(|e| e.to_string()));
+    Ok(CampaignId {
+        argument: cells[0].clone(),
+        seed: whole(1)?,
+        planned_runs: whole(2)?,
+        name: cells[4].clone(),
+        limits: Limits { alpha_max_rad: limit(5)?, omega_x_max_rad_s: limit(6)? },
+        dispersed_keys: count(7)?,
+        jets_with_failures: count(8)?,
+    })
+}
+
 /// The first line: which campaign, how many of its runs.
 pub fn header(id: &CampaignId, runs: usize, shard: &str) -> String {
     format!(

@@ -7,11 +7,10 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use super::campaign::CAMPAIGN_COLUMNS;
-use super::campaign_report::{self, CampaignId, InvalidDraw, Limits, RowOutcome, RunRow};
-use crate::session::{Failure, Outcome, load_scenario, print, say};
+use super::campaign_report::{self, InvalidDraw, RowOutcome, RunRow};
+use crate::session::{Failure, Outcome, print, say};
 use descent_core::control::{JetFault, JetId};
 use descent_core::sim::{EndReason, RunEnd};
-use descent_scenario::dispersion::Dispersions;
 
 /// What `descent summarize` is asked for.
 #[derive(Clone, Debug)]
@@ -26,9 +25,15 @@ const MAX_CAMPAIGN_RUNS: u64 = 1 << 48;
 
 pub fn run(options: &SummarizeOptions) -> Result<Outcome, Failure> {
     let Campaign { identity, rows } = read_all(&options.csvs)?;
-    let (argument, seed, runs) = campaign_numbers(&identity)?;
+    // Everything the summary says of the campaign is in its rows: no scenario is read.
+    let id = campaign_report::id_of_cells(&identity).map_err(|e| Failure::setup(anyhow::anyhow!(e)))?;
+    let runs = id.planned_runs;
+    if runs == 0 || runs > MAX_CAMPAIGN_RUNS {
+        return Err(Failure::setup(anyhow::anyhow!(
+            "campaign_runs `{runs}` is outside 1..={MAX_CAMPAIGN_RUNS}"
+        )));
+    }
     let missing = missing_ranges(&rows, runs)?;
-    let id = campaign_id(&argument, seed, runs)?;
     if options.json {
         let text = serde_json::to_string_pretty(&campaign_report::json(&id, &rows, &missing))
             .map_err(|e| Failure::running(anyhow::Error::new(e)))?;
@@ -46,7 +51,7 @@ pub fn run(options: &SummarizeOptions) -> Result<Outcome, Failure> {
 
 /// The rows of every file, and the `campaign_*` cells they all share.
 struct Campaign {
-    identity: [String; 3],
+    identity: [String; CAMPAIGN_COLUMNS.len()],
     rows: Vec<RunRow>,
 }
 
@@ -119,7 +124,17 @@ impl Columns {
     }
 }
 
-fn different_campaigns(first: &[String; 3], other: &[String; 3]) -> Failure {
+fn different_campaigns(first: &[String], other: &[String]) -> Failure {
+    if first[..3] == other[..3] {
+        // The same command line, another scenario: a file edited between shards.
+        return Failure::setup(anyhow::anyhow!(
+            "the rows come from different scenarios under one name: `{}` with content hash {} and {} \
+             (was the file edited between shards?)",
+            first[0],
+            first[3],
+            other[3]
+        ));
+    }
     Failure::setup(anyhow::anyhow!(
         "the rows come from different campaigns: `{}` seed {} of {} runs, and `{}` seed {} of {} runs",
         first[0],
@@ -129,21 +144,6 @@ fn different_campaigns(first: &[String; 3], other: &[String; 3]) -> Failure {
         other[1],
         other[2]
     ))
-}
-
-/// The campaign's (scenario argument, seed, planned runs).
-fn campaign_numbers(identity: &[String; 3]) -> Result<(String, u64, u64), Failure> {
-    let number = |text: &str, what: &str| {
-        text.parse::<u64>()
-            .map_err(|_| Failure::setup(anyhow::anyhow!("{what} `{text}` is not a whole number")))
-    };
-    let runs = number(&identity[2], "campaign_runs")?;
-    if runs == 0 || runs > MAX_CAMPAIGN_RUNS {
-        return Err(Failure::setup(anyhow::anyhow!(
-            "campaign_runs `{runs}` is outside 1..={MAX_CAMPAIGN_RUNS}"
-        )));
-    }
-    Ok((identity[0].clone(), number(&identity[1], "campaign_seed")?, runs))
 }
 
 /// A CSV cell that does not hold what its column needs.
@@ -249,28 +249,6 @@ fn ranges_text(ranges: &[(u64, u64)]) -> String {
         if first == last { first.to_string() } else { format!("{first}-{last}") }
     };
     ranges.iter().map(text).collect::<Vec<_>>().join(", ")
-}
-
-/// The campaign's scenario loaded again from its argument (`NAME --set K=V …`), for its name,
-/// criteria and dispersions.
-fn campaign_id(argument: &str, seed: u64, runs: u64) -> Result<CampaignId, Failure> {
-    let mut parts = argument.split(" --set ");
-    let scenario_argument = parts.next().unwrap_or_default();
-    let sets: Vec<String> = parts.map(str::to_string).collect();
-    let scenario = load_scenario(scenario_argument, &sets)?;
-    let dispersions = Dispersions::parse(&scenario).map_err(Failure::setup)?;
-    Ok(CampaignId {
-        name: scenario.config.name.clone(),
-        argument: argument.to_string(),
-        seed,
-        planned_runs: runs,
-        dispersed_keys: dispersions.keys.len(),
-        jets_with_failures: dispersions.jets.len(),
-        limits: Limits {
-            alpha_max_rad: scenario.config.criteria.alpha_max_rad,
-            omega_x_max_rad_s: scenario.config.criteria.omega_x_max_rad_s,
-        },
-    })
 }
 
 #[cfg(test)]

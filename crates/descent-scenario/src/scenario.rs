@@ -11,6 +11,22 @@ use super::ScenarioError;
 use super::doc;
 
 impl Scenario {
+    /// A content hash (64-bit FNV-1a, 16 hex digits) of what this scenario flies: its text,
+    /// its overrides and its atmosphere table. Shards of one campaign share it; a shard flown
+    /// from an edited file under the same name does not.
+    pub fn content_hash(&self) -> String {
+        let mut hash = Fnv1a::default();
+        hash.write(self.source.text.as_bytes());
+        for o in &self.overrides {
+            hash.write(b"\n--set ");
+            hash.write(o.text.as_bytes());
+        }
+        if let Some(table) = &self.table {
+            hash.write(format!("\n{table:?}").as_bytes());
+        }
+        format!("{:016x}", hash.0)
+    }
+
     /// The files this scenario was read from (the scenario file and its atmosphere table),
     /// so outputs can refuse to overwrite them. Built-in scenarios have none.
     pub fn input_files(&self) -> Vec<PathBuf> {
@@ -21,6 +37,24 @@ impl Scenario {
             files.push(path.parent().unwrap_or(std::path::Path::new("")).join(table));
         }
         files
+    }
+}
+
+/// 64-bit FNV-1a: small, stable across builds and platforms, and enough to tell scenarios
+/// apart (not to resist forgery).
+struct Fnv1a(u64);
+
+impl Default for Fnv1a {
+    fn default() -> Self {
+        Self(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl Fnv1a {
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+        }
     }
 }
 
