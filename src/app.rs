@@ -73,9 +73,11 @@ pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
         Some(Command::LawCheck(args)) => {
             law_check::run(&args.command, args.law_timeout, args.law_start_timeout)
         }
-        Some(Command::Summarize(args)) => {
-            summarize::run(&summarize::SummarizeOptions { csvs: args.csvs.clone(), json: args.json })
-        }
+        Some(Command::Summarize(args)) => summarize::run(&summarize::SummarizeOptions {
+            csvs: args.csvs.clone(),
+            json: args.json,
+            missing: args.missing,
+        }),
         Some(Command::Scenarios) => {
             print(&report::scenario_list())?;
             Ok(Outcome::Done)

@@ -9,7 +9,7 @@ use descent_scenario::Briefing;
 use crate::session::EXIT_CODES;
 use crate::session::law::{LawAddress, LawOptions};
 use crate::session::options::{
-    CampaignOptions, ConsoleOptions, OutputOptions, Range, RecordOptions, Shard, SweepOptions,
+    CampaignOptions, ConsoleOptions, OutputOptions, Range, RecordOptions, RunIndices, Shard, SweepOptions,
 };
 use crate::session::scheduler::ShardSpec;
 use descent_core::control::external::FaultPolicy;
@@ -195,6 +195,9 @@ pub struct McArgs {
     /// from a Slurm, Kubernetes or AWS Batch array job (`auto/N` where the count is not exported)
     #[arg(long, value_name = "I/N|auto")]
     pub shard: Option<ShardSpec>,
+    /// Fly only these runs of the campaign, e.g. the missing ones `summarize --missing` names
+    #[arg(long, value_name = "A-B,C,…", conflicts_with = "shard")]
+    pub run_indices: Option<RunIndices>,
     /// Record the K worst runs as .rrd files in recordings/
     #[arg(long, value_name = "K", default_value_t = 0)]
     pub record_worst: usize,
@@ -209,11 +212,14 @@ pub struct McArgs {
 pub const SUMMARIZE_HELP: &str = "\
 Prints every line `descent mc` prints for the whole campaign but the jobs and wall-time line:
 the pass rate with its Wilson interval, the end reasons, the percentiles and the worst runs
-with the command that reproduces them. The rows must share their campaign_scenario,
-campaign_seed and campaign_runs columns, and no run index may repeat.
+with the command that reproduces them. The rows must share their campaign_* columns (the
+scenario's content hash included), and no run index may repeat; nothing but the rows is read.
+With --missing, a line of its own gives the `descent mc … --run-indices …` command that flies
+exactly the missing runs into a new CSV, which summarizes together with the rest.
 
 Exit codes: 0 every run of the campaign is there; 1 some run indices are missing (they are
-listed); 2 the CSVs cannot be read, or mix campaigns, or repeat a run.";
+listed); 2 the CSVs cannot be read, or mix campaigns, or repeat a run, or hold a row no
+campaign writes.";
 
 #[derive(Debug, Args)]
 pub struct SummarizeArgs {
@@ -223,6 +229,9 @@ pub struct SummarizeArgs {
     /// Print the summary as one JSON object
     #[arg(long)]
     pub json: bool,
+    /// Print the command that flies exactly the missing runs (into a new CSV here)
+    #[arg(long)]
+    pub missing: bool,
 }
 
 #[derive(Debug, Args)]
@@ -370,6 +379,7 @@ impl McArgs {
             seed: args.seed,
             jobs: args.jobs,
             shard,
+            run_indices: self.run_indices.clone(),
             csv: args.csv.clone(),
             record_worst: args.record_worst,
             min_pass_rate: args.min_pass_rate,

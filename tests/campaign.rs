@@ -508,3 +508,40 @@ fn summarize_needs_only_the_rows_and_refuses_shards_of_an_edited_scenario() {
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("different scenarios under one name") && stderr.contains("edited"), "{stderr}");
 }
+
+#[test]
+fn summarize_missing_gives_the_command_that_flies_exactly_the_missing_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, first) = mc(dir.path(), &["--shard", "1/3"]);
+    let (_, last) = mc(dir.path(), &["--shard", "3/3"]);
+    let (_, whole) = mc(dir.path(), &[]);
+    let out = descent(dir.path()).args(["summarize", "--missing", &first, &last]).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let command = stdout.lines().find(|l| l.starts_with("descent mc ")).unwrap_or_else(|| panic!("{stdout}"));
+    assert!(
+        command.contains("--runs 12 --seed 7 --run-indices 4-7 --csv bakry2022-dispersed-missing.csv"),
+        "{command}"
+    );
+    // Fly it as printed, then the three CSVs are the whole campaign.
+    let words: Vec<&str> = command.split_whitespace().skip(1).collect();
+    descent(dir.path()).args(&words).arg("--quiet").assert().success();
+    let retried = dir.path().join("bakry2022-dispersed-missing.csv");
+    let retried_text = std::fs::read_to_string(&retried).unwrap();
+    let indices: Vec<&str> = retried_text.lines().skip(1).map(|l| l.split(',').next().unwrap()).collect();
+    assert_eq!(indices, ["4", "5", "6", "7"]);
+    let joined = descent(dir.path()).arg("summarize").args([&first, &last]).arg(&retried).output().unwrap();
+    assert!(joined.status.success(), "{}", String::from_utf8_lossy(&joined.stderr));
+    let alone = descent(dir.path()).args(["summarize", &whole]).output().unwrap();
+    assert_eq!(String::from_utf8_lossy(&joined.stdout), String::from_utf8_lossy(&alone.stdout));
+    // Indices beyond the campaign, or with --shard, are refused.
+    descent(dir.path())
+        .args(["mc", "bakry2022-dispersed", "--runs", "12", "--run-indices", "10-12"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("goes beyond the campaign's 12 runs"));
+    descent(dir.path())
+        .args(["mc", "bakry2022-dispersed", "--runs", "12", "--run-indices", "1", "--shard", "1/2"])
+        .assert()
+        .code(2);
+}

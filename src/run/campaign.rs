@@ -15,7 +15,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use super::campaign_report::{self, CampaignId, InvalidDraw, Limits, RowOutcome, RunRow};
 use super::ordered;
 use crate::session::law::{LawHandle, LawOptions, WorkerLaws};
-use crate::session::options::CampaignOptions;
+use crate::session::options::{CampaignOptions, RunIndices};
 use crate::session::outputs::{RECORDINGS_FOLDER, default_recording_path};
 use crate::session::{Failure, Finished, Flight, Interrupt, Outcome, interrupt, print, say};
 use descent_core::control::{JetFault, JetId};
@@ -138,7 +138,7 @@ pub fn run(base: Scenario, campaign: &CampaignOptions, law: &LawOptions) -> Resu
     if campaign.runs == 0 {
         return Err(Failure::setup(anyhow::anyhow!("--runs must be at least 1")));
     }
-    let range = campaign.shard.map_or(0..campaign.runs, |s| s.range(campaign.runs));
+    let indices = flown_indices(campaign).map_err(Failure::setup)?;
     let csv = match &campaign.csv {
         Some(path) => {
             crate::session::outputs::refuse_overwriting(&base, &[], &[("--csv", path)])?;
@@ -156,17 +156,17 @@ pub fn run(base: Scenario, campaign: &CampaignOptions, law: &LawOptions) -> Resu
         .num_threads(crate::session::options::worker_threads(campaign.jobs).map_err(Failure::setup)?)
         .build()
         .map_err(|e| Failure::setup(anyhow::anyhow!("cannot start the worker threads: {e}")))?;
-    let progress = progress_bar(range.end - range.start, campaign.quiet);
+    let progress = progress_bar(indices.count(), campaign.quiet);
     let started = Instant::now();
     let laws = WorkerLaws::new(&base, law, campaign.csv.clone(), pool.current_num_threads());
-    let fly = |index| {
-        let result = run_one(&base, &dispersions, campaign.seed, index, &laws);
+    let fly = |k| {
+        let result = run_one(&base, &dispersions, campaign.seed, indices.nth(k), &laws);
         let interrupted =
             result.summary.as_ref().is_some_and(|s| s.end_reason == RunEnd::Ended(EndReason::Interrupted));
         (!interrupted).then_some(result)
     };
     let mut kept = Kept { csv, rows: Vec::new(), progress: &progress, laws: &laws, flushed: Instant::now() };
-    ordered::fly_in_order(&pool, range, fly, interrupt::requested, &mut kept);
+    ordered::fly_in_order(&pool, 0..indices.count(), fly, interrupt::requested, &mut kept);
     progress.finish_and_clear();
     let elapsed_s = started.elapsed().as_secs_f64();
     let interrupted = interrupt::requested();
@@ -246,6 +246,21 @@ impl ordered::Sink<RunResult> for Kept<'_> {
     }
 }
 
+/// The run indices this process flies: the campaign's, a shard's block, or `--run-indices`.
+fn flown_indices(campaign: &CampaignOptions) -> anyhow::Result<RunIndices> {
+    match (&campaign.run_indices, campaign.shard) {
+        (Some(indices), _) if indices.end() > campaign.runs => anyhow::bail!(
+            "--run-indices {} goes beyond the campaign's {} runs (indices 0 to {})",
+            indices.text(),
+            campaign.runs,
+            campaign.runs - 1
+        ),
+        (Some(indices), _) => Ok(indices.clone()),
+        (None, Some(shard)) => Ok(RunIndices::all(shard.range(campaign.runs))),
+        (None, None) => Ok(RunIndices::all(0..campaign.runs)),
+    }
+}
+
 fn progress_bar(runs: u64, quiet: bool) -> ProgressBar {
     if quiet || !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
         return ProgressBar::hidden();
@@ -268,11 +283,12 @@ pub fn report(
 ) -> String {
     let id = campaign_id(base, dispersions, campaign);
     let n = rows.len();
-    let shard = campaign.shard.map_or(String::new(), |s| format!(", shard {}/{}", s.index, s.count));
-    let planned = campaign.shard.map_or(campaign.runs, |s| {
-        let range = s.range(campaign.runs);
-        range.end - range.start
-    });
+    let shard = match (&campaign.run_indices, campaign.shard) {
+        (Some(indices), _) => format!(", runs {}", indices.text()),
+        (None, Some(s)) => format!(", shard {}/{}", s.index, s.count),
+        (None, None) => String::new(),
+    };
+    let planned = flown_indices(campaign).map_or(campaign.runs, |indices| indices.count());
     let mut out = campaign_report::header(&CampaignId { planned_runs: planned, ..id.clone() }, n, &shard);
     let _ =
         writeln!(out, "  {jobs} jobs, {elapsed_s:.2} s wall, {:.1} runs/s", n as f64 / elapsed_s.max(1e-9));

@@ -17,6 +17,8 @@ use descent_core::sim::{EndReason, RunEnd};
 pub struct SummarizeOptions {
     pub csvs: Vec<PathBuf>,
     pub json: bool,
+    /// Print the command that flies the missing runs.
+    pub missing: bool,
 }
 
 /// The most runs a campaign CSV may say it has (`campaign_runs`): far beyond any campaign,
@@ -34,12 +36,21 @@ pub fn run(options: &SummarizeOptions) -> Result<Outcome, Failure> {
         )));
     }
     let missing = missing_ranges(&rows, runs)?;
+    let retry = (options.missing && !missing.is_empty()).then(|| retry_command(&id, &missing));
     if options.json {
-        let text = serde_json::to_string_pretty(&campaign_report::json(&id, &rows, &missing))
-            .map_err(|e| Failure::running(anyhow::Error::new(e)))?;
+        let mut json = campaign_report::json(&id, &rows, &missing);
+        if let (Some(command), Some(object)) = (&retry, json.as_object_mut()) {
+            object.insert("missing_command".into(), command.clone().into());
+        }
+        let text =
+            serde_json::to_string_pretty(&json).map_err(|e| Failure::running(anyhow::Error::new(e)))?;
         print(&format!("{text}\n"))?;
     } else {
-        print(&(campaign_report::header(&id, rows.len(), "") + &campaign_report::body(&id, &rows)))?;
+        let mut text = campaign_report::header(&id, rows.len(), "") + &campaign_report::body(&id, &rows);
+        if let Some(command) = &retry {
+            text += &format!("{command}\n");
+        }
+        print(&text)?;
     }
     if missing.is_empty() {
         return Ok(Outcome::Done);
@@ -47,6 +58,28 @@ pub fn run(options: &SummarizeOptions) -> Result<Outcome, Failure> {
     let count: u64 = missing.iter().map(|(first, last)| last - first + 1).sum();
     say(&format!("{count} of {runs} runs are missing: {}", ranges_text(&missing)));
     Ok(Outcome::Criteria { met: false })
+}
+
+/// The command that flies exactly the missing runs of the campaign, into a CSV of the
+/// current folder that does not exist yet.
+fn retry_command(id: &campaign_report::CampaignId, missing: &[(u64, u64)]) -> String {
+    let indices: Vec<String> = missing
+        .iter()
+        .map(|&(first, last)| if first == last { first.to_string() } else { format!("{first}-{last}") })
+        .collect();
+    let stem: String =
+        id.name.chars().map(|c| if c.is_alphanumeric() || "-_".contains(c) { c } else { '_' }).collect();
+    let csv = (1..)
+        .map(|n: u32| if n == 1 { format!("{stem}-missing.csv") } else { format!("{stem}-missing-{n}.csv") })
+        .find(|name| !std::path::Path::new(name).exists())
+        .unwrap_or_else(|| format!("{stem}-missing.csv"));
+    format!(
+        "descent mc {} --runs {} --seed {} --run-indices {} --csv {csv}",
+        id.argument,
+        id.planned_runs,
+        id.seed,
+        indices.join(",")
+    )
 }
 
 /// The rows of every file, and the `campaign_*` cells they all share.

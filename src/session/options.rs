@@ -47,6 +47,8 @@ pub struct CampaignOptions {
     pub seed: u64,
     pub jobs: Option<usize>,
     pub shard: Option<Shard>,
+    /// Fly only these runs of the campaign (`--run-indices`).
+    pub run_indices: Option<RunIndices>,
     pub csv: Option<PathBuf>,
     pub record_worst: usize,
     /// Exit 1 when the pass rate (%) is below this.
@@ -133,6 +135,84 @@ impl Shard {
     }
 }
 
+/// `--run-indices A-B,C,…`: the runs of a campaign to fly, as inclusive ranges or single
+/// indices (in any order, not overlapping); kept sorted as half-open ranges.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RunIndices {
+    ranges: Vec<std::ops::Range<u64>>,
+    /// How many indices come before each range.
+    before: Vec<u64>,
+}
+
+impl RunIndices {
+    fn new(mut ranges: Vec<std::ops::Range<u64>>) -> Self {
+        ranges.retain(|r| !r.is_empty());
+        ranges.sort_by_key(|r| r.start);
+        let before = ranges
+            .iter()
+            .scan(0u64, |count, r| {
+                let start = *count;
+                *count += r.end - r.start;
+                Some(start)
+            })
+            .collect();
+        Self { ranges, before }
+    }
+
+    /// Every index of `range`.
+    pub fn all(range: std::ops::Range<u64>) -> Self {
+        Self::new(vec![range])
+    }
+
+    /// How many runs.
+    pub fn count(&self) -> u64 {
+        self.ranges.last().zip(self.before.last()).map_or(0, |(r, before)| before + (r.end - r.start))
+    }
+
+    /// The `k`-th index, in increasing order (`k < count()`).
+    pub fn nth(&self, k: u64) -> u64 {
+        let at = self.before.partition_point(|&before| before <= k).saturating_sub(1);
+        self.ranges[at].start + (k - self.before[at])
+    }
+
+    /// One past the largest index.
+    pub fn end(&self) -> u64 {
+        self.ranges.last().map_or(0, |r| r.end)
+    }
+
+    /// `3-7,12`, as `--run-indices` takes it.
+    pub fn text(&self) -> String {
+        let one = |r: &std::ops::Range<u64>| {
+            if r.end - r.start == 1 { r.start.to_string() } else { format!("{}-{}", r.start, r.end - 1) }
+        };
+        self.ranges.iter().map(one).collect::<Vec<_>>().join(",")
+    }
+}
+
+impl std::str::FromStr for RunIndices {
+    type Err = OptionError;
+    fn from_str(text: &str) -> Result<Self, OptionError> {
+        let bad = |why: &str| OptionError::new(text, why);
+        let index = |s: &str| s.trim().parse::<u64>().map_err(|_| bad("expected indices like 3-7,12"));
+        let mut ranges = Vec::new();
+        for part in text.split(',') {
+            let (first, last) = match part.split_once('-') {
+                Some((a, b)) => (index(a)?, index(b)?),
+                None => (index(part)?, index(part)?),
+            };
+            if first > last || last == u64::MAX {
+                return Err(bad("a range A-B needs A <= B"));
+            }
+            ranges.push(first..last + 1);
+        }
+        let indices = Self::new(ranges);
+        if indices.ranges.windows(2).any(|w| w[1].start < w[0].end) {
+            return Err(bad("the ranges overlap"));
+        }
+        Ok(indices)
+    }
+}
+
 /// One swept key and its values.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Range {
@@ -189,6 +269,19 @@ impl std::str::FromStr for Range {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn run_indices_are_ranges_in_order() {
+        let indices: RunIndices = "12,3-7,9-9".parse().unwrap();
+        assert_eq!(indices.count(), 7);
+        assert_eq!((0..7).map(|k| indices.nth(k)).collect::<Vec<_>>(), [3, 4, 5, 6, 7, 9, 12]);
+        assert_eq!(indices.text(), "3-7,9,12");
+        assert_eq!(indices.end(), 13);
+        for bad in ["", "3-1", "1-5,4", "x", "1-"] {
+            assert!(bad.parse::<RunIndices>().is_err(), "{bad}");
+        }
+        assert_eq!(RunIndices::all(5..8).text(), "5-7");
+    }
 
     #[test]
     fn shards_cover_the_runs_in_contiguous_blocks() {
