@@ -545,3 +545,17 @@ fn summarize_missing_gives_the_command_that_flies_exactly_the_missing_runs() {
         .assert()
         .code(2);
 }
+
+#[test]
+fn a_grid_beyond_the_cap_is_refused_at_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let start = std::time::Instant::now();
+    descent(dir.path())
+        .args(["sweep", "bakry2022", "--set-range", "control.a_alpha=1:8:1000", "--set-range"])
+        .arg("control.b_alpha=1:8:1000")
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("the grid has 1000 x 1000 points; a sweep flies at most 100000"));
+    // It was 7.8 GB and 112 s of scenarios before any flight.
+    assert!(start.elapsed() < std::time::Duration::from_secs(10));
+}

@@ -39,29 +39,12 @@ pub fn run(base: Scenario, options: &SweepOptions, law: &LawOptions) -> Result<O
             a.key
         )));
     }
-    // Every grid point must make a valid scenario: check them all before flying any.
-    let grid: Vec<Vec<toml::Value>> = match ranges {
-        [a] => a.values.iter().map(|v| vec![v.clone()]).collect(),
-        [a, b] => {
-            a.values.iter().flat_map(|x| b.values.iter().map(move |y| vec![x.clone(), y.clone()])).collect()
-        }
-        _ => Vec::new(),
-    };
-    let scenarios: Vec<Scenario> = grid
-        .iter()
-        .map(|values| {
-            let overrides: Vec<Override> = ranges
-                .iter()
-                .zip(values)
-                .map(|(r, v)| Override {
-                    path: r.key.clone(),
-                    value: v.clone(),
-                    text: format!("{}={v}", r.key),
-                })
-                .collect();
-            base.with_overrides(&overrides).map_err(Failure::setup)
-        })
-        .collect::<Result<_, _>>()?;
+    let grid = Grid::of(ranges).map_err(Failure::setup)?;
+    // Every grid point must make a valid scenario: check them all before flying any (one at
+    // a time: a point's scenario is built again when it flies, so memory stays flat).
+    for at in 0..grid.points {
+        grid.scenario(&base, &grid.values(at)).map_err(Failure::setup)?;
+    }
     let out = match &options.csv {
         Some(path) => {
             crate::session::outputs::refuse_overwriting(&base, &[], &[("--csv", path)])?;
@@ -76,9 +59,9 @@ pub fn run(base: Scenario, options: &SweepOptions, law: &LawOptions) -> Result<O
         .map_err(|e| Failure::setup(anyhow::anyhow!("cannot start the worker threads: {e}")))?;
     let laws = WorkerLaws::new(&base, law, options.csv.clone(), pool.current_num_threads());
     let fly = |index: u64| {
-        let at = usize::try_from(index).ok()?;
-        let flown = laws.get().and_then(|law| {
-            super::campaign::fly(scenarios[at].clone(), Vec::new(), &Interrupt::signals(), law)
+        let values = grid.values(usize::try_from(index).ok()?);
+        let flown = grid.scenario(&base, &values).map_err(|e| e.to_string()).and_then(|scenario| {
+            laws.get().and_then(|law| super::campaign::fly(scenario, Vec::new(), &Interrupt::signals(), law))
         });
         let outcome = match flown {
             Ok(finished) if finished.summary.end_reason == RunEnd::Ended(EndReason::Interrupted) => {
@@ -90,10 +73,10 @@ pub fn run(base: Scenario, options: &SweepOptions, law: &LawOptions) -> Result<O
             },
             Err(e) => Err(FlightFailed(e)),
         };
-        Some(Point { values: grid[at].clone(), outcome })
+        Some(Point { values, outcome })
     };
     let mut kept = Kept { csv: out, points: Vec::new(), flushed: Instant::now() };
-    ordered::fly_in_order(&pool, 0..grid.len() as u64, fly, interrupt::requested, &mut kept);
+    ordered::fly_in_order(&pool, 0..grid.points as u64, fly, interrupt::requested, &mut kept);
     let Kept { csv, points, .. } = kept;
     // The table comes from the points as they were flown, even when the CSV could not be
     // written (a full disk); the error follows it.
@@ -103,10 +86,65 @@ pub fn run(base: Scenario, options: &SweepOptions, law: &LawOptions) -> Result<O
         return Err(Failure::running(anyhow::Error::new(error).context("writing the CSV")));
     }
     if interrupt::requested() {
-        say(&format!("interrupted: {} of {} grid points flown", points.len(), grid.len()));
+        say(&format!("interrupted: {} of {} grid points flown", points.len(), grid.points));
         return Ok(Outcome::Interrupted);
     }
     Ok(Outcome::Done)
+}
+
+/// The most points a sweep flies: beyond it the grid is refused (a 1000 × 1000 grid was
+/// 7.8 GB of scenarios before any flew).
+pub const MAX_GRID_POINTS: usize = 100_000;
+
+/// The grid of one or two swept keys, its points numbered row by row.
+struct Grid<'a> {
+    ranges: &'a [Range],
+    points: usize,
+}
+
+impl<'a> Grid<'a> {
+    fn of(ranges: &'a [Range]) -> anyhow::Result<Self> {
+        let points = ranges.iter().try_fold(1usize, |n, r| n.checked_mul(r.values.len()));
+        match points {
+            Some(points) if points <= MAX_GRID_POINTS => Ok(Self { ranges, points }),
+            _ => anyhow::bail!(
+                "the grid has {} points; a sweep flies at most {MAX_GRID_POINTS} (lower a COUNT or \
+                 narrow a range)",
+                ranges.iter().map(|r| r.values.len().to_string()).collect::<Vec<_>>().join(" x ")
+            ),
+        }
+    }
+
+    /// The swept values of point `at` (the last key varies fastest).
+    fn values(&self, at: usize) -> Vec<toml::Value> {
+        let mut rest = at;
+        let mut values: Vec<toml::Value> = self
+            .ranges
+            .iter()
+            .rev()
+            .map(|r| {
+                let value = r.values[rest % r.values.len()].clone();
+                rest /= r.values.len();
+                value
+            })
+            .collect();
+        values.reverse();
+        values
+    }
+
+    fn scenario(
+        &self,
+        base: &Scenario,
+        values: &[toml::Value],
+    ) -> Result<Scenario, descent_scenario::ScenarioError> {
+        let overrides: Vec<Override> = self
+            .ranges
+            .iter()
+            .zip(values)
+            .map(|(r, v)| Override { path: r.key.clone(), value: v.clone(), text: format!("{}={v}", r.key) })
+            .collect();
+        base.with_overrides(&overrides)
+    }
 }
 
 /// The grid points as they come in order: the CSV, which grows as they do (flushed at least
