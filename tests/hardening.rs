@@ -390,3 +390,38 @@ fn ctrl_c_stops_within_a_fraction_of_a_second_at_a_nanosecond_step() {
         assert!(took < Duration::from_millis(300), "{what}: Ctrl-C took {took:?}");
     }
 }
+
+#[test]
+fn text_from_files_reaches_the_terminal_escaped_and_cut() {
+    let dir = tempfile::tempdir().expect("a temp folder");
+    // A journal naming a jet with an escape sequence that would retitle and clear a terminal.
+    let journal = dir.path().join("hostile.journal.toml");
+    descent(dir.path())
+        .args(["sim", "bakry2022", "--quiet", "--no-record", "--set", "end.max_time_s=1", "--journal"])
+        .arg(&journal)
+        .assert()
+        .code(predicates::prelude::predicate::in_iter([0, 1]));
+    let text = std::fs::read_to_string(&journal).expect("the journal");
+    let hostile = "command = [{ t_ns = 0, action = \"jet_fault\", jet = \"\\u001b]0;PWNED\\u0007\\u001b[2J\", fault = \"failed_off\" }]";
+    std::fs::write(&journal, text.replacen("\ncommand = []\n", &format!("\n{hostile}\n"), 1)).expect("edit");
+    let out = descent(dir.path()).args(["replay", "--no-record"]).arg(&journal).output().expect("runs");
+    assert!(!out.status.success());
+    assert!(!out.stderr.contains(&0x1b) && !out.stderr.contains(&0x07), "{}", stderr_of(&out));
+    assert!(stderr_of(&out).contains("PWNED"), "{}", stderr_of(&out));
+    // A megabyte cell in a campaign CSV is not echoed whole.
+    let csv = dir.path().join("mc.csv");
+    descent(dir.path())
+        .args(["mc", "bakry2022-dispersed", "--runs", "2", "--quiet", "--set", "end.max_time_s=1", "--csv"])
+        .arg(&csv)
+        .assert()
+        .success();
+    let text = std::fs::read_to_string(&csv).expect("the CSV");
+    let (header, row) = text.split_once('\n').expect("a row");
+    let at = header.split(',').position(|h| h == "end_time_s").expect("end_time_s");
+    let mut cells: Vec<String> = row.lines().next().expect("row").split(',').map(str::to_string).collect();
+    cells[at] = "9".repeat(1_000_000);
+    std::fs::write(&csv, format!("{header}\n{}\n", cells.join(","))).expect("edit");
+    let out = descent(dir.path()).arg("summarize").arg(&csv).output().expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stderr.len() < 10_000, "{} bytes of stderr", out.stderr.len());
+}
