@@ -191,6 +191,7 @@ pub fn open_outputs(target: &RerunTarget, identity: &Identity) -> Result<Vec<Out
     }
     let mut outputs = Vec::new();
     if let Some(path) = &target.path {
+        remove_stale_rewinds(path);
         let sink = file_sink(path, target.exclusive)?;
         outputs.push(identity.file_output(sink, path)?);
     }
@@ -227,11 +228,48 @@ fn file_sink(path: &Path, exclusive: bool) -> Result<RrdFileSink, RerunError> {
 
 /// The temporary file rewind `number` writes: beside the target, so the rename that puts it
 /// in place stays on one file system (and is atomic); numbered, since a rewind may begin
-/// before the previous one's file is in place.
+/// before the previous one's file is in place. Hidden, marked `.partial` and named after
+/// this process, so it is not mistaken for a recording and one left by a killed process is
+/// known as stale (see [`remove_stale_rewinds`]).
 pub fn beside(path: &Path, number: usize) -> PathBuf {
-    let mut name = path.file_name().unwrap_or_default().to_os_string();
-    name.push(format!(".rewind-{number}.tmp"));
-    path.with_file_name(name)
+    path.with_file_name(rewind_name(path, std::process::id(), number))
+}
+
+fn rewind_name(path: &Path, pid: u32, number: usize) -> std::ffi::OsString {
+    let mut name = std::ffi::OsString::from(".");
+    name.push(path.file_name().unwrap_or_default());
+    name.push(format!("{REWIND_MARK}{pid}-{number}.partial"));
+    name
+}
+
+const REWIND_MARK: &str = ".descent-rewind-";
+
+/// Removes the rewind files beside `path` that a process no longer running left (a console
+/// killed during a rewind's rewrite); those of a live process are its own business.
+pub fn remove_stale_rewinds(path: &Path) {
+    let folder = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let Ok(entries) = std::fs::read_dir(folder) else { return };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(pid) = stale_rewind_pid(path, &name.to_string_lossy()) else { continue };
+        if !process_runs(pid) {
+            let _gone = std::fs::remove_file(entry.path());
+        }
+    }
+}
+
+/// The process that wrote `name`, if `name` is a rewind file of `path`.
+fn stale_rewind_pid(path: &Path, name: &str) -> Option<u32> {
+    let prefix = format!(".{}{REWIND_MARK}", path.file_name()?.to_string_lossy());
+    let rest = name.strip_prefix(&prefix)?.strip_suffix(".partial")?;
+    let (pid, number) = rest.split_once('-')?;
+    number.parse::<usize>().ok()?;
+    pid.parse().ok()
+}
+
+/// Whether process `pid` runs (where that cannot be known, it is taken to run).
+fn process_runs(pid: u32) -> bool {
+    if cfg!(target_os = "linux") { Path::new(&format!("/proc/{pid}")).exists() } else { true }
 }
 
 fn create_folder(path: &Path) -> Result<(), RerunError> {
@@ -254,7 +292,29 @@ mod tests {
     }
 
     #[test]
-    fn a_rewrite_writes_beside_its_target() {
-        assert_eq!(beside(Path::new("out/run.rrd"), 2), Path::new("out/run.rrd.rewind-2.tmp"));
+    fn a_rewrite_writes_beside_its_target_under_a_name_that_says_what_it_is() {
+        let pid = std::process::id();
+        let temporary = beside(Path::new("out/run.rrd"), 2);
+        assert_eq!(temporary, Path::new(&format!("out/.run.rrd.descent-rewind-{pid}-2.partial")));
+        let name = temporary.file_name().unwrap().to_string_lossy().into_owned();
+        assert_eq!(stale_rewind_pid(Path::new("out/run.rrd"), &name), Some(pid));
+        assert_eq!(stale_rewind_pid(Path::new("out/other.rrd"), &name), None);
+        assert_eq!(stale_rewind_pid(Path::new("out/run.rrd"), ".run.rrd.descent-rewind-x-2.partial"), None);
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn stale_rewind_files_of_dead_processes_are_removed_and_live_ones_kept() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("run.rrd");
+        // A pid above the kernel's maximum (4 194 304) never runs.
+        let dead = dir.path().join(rewind_name(&target, 4_999_999, 1));
+        let live = beside(&target, 1);
+        let unrelated = dir.path().join(".run.rrd.descent-rewind-notes.txt");
+        for file in [&dead, &live, &unrelated] {
+            std::fs::write(file, b"x").unwrap();
+        }
+        remove_stale_rewinds(&target);
+        assert!(!dead.exists() && live.exists() && unrelated.exists());
     }
 }
