@@ -888,3 +888,41 @@ fn journal_times_are_checked_each_with_its_own_message() {
         assert!(stderr.contains(says), "{says}: {stderr}");
     }
 }
+
+/// A `rerun` that is a wrapper script whose real viewer never listens: when `--spawn` gives
+/// up on it, the whole process group goes, the wrapper's child included.
+#[cfg(unix)]
+#[test]
+fn spawn_that_gives_up_leaves_no_process_of_the_viewer_behind() {
+    use std::os::unix::fs::PermissionsExt;
+    let bin = tempfile::tempdir().unwrap();
+    let cwd = tempfile::tempdir().unwrap();
+    let pid_file = cwd.path().join("viewer.pid");
+    let script = format!(
+        "#!/bin/sh\nif [ \"$1\" = --version ]; then echo 'rerun-cli 0.36.3'; exit 0; fi\n\
+         sleep 300 &\necho $! > '{}'\nwait\n",
+        pid_file.display()
+    );
+    let rerun = bin.path().join("rerun");
+    std::fs::write(&rerun, script).unwrap();
+    std::fs::set_permissions(&rerun, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let path = format!("{}:{}", bin.path().display(), std::env::var("PATH").unwrap_or_default());
+    // The viewer's port must be free, or descent would use what listens there.
+    assert!(
+        std::net::TcpStream::connect(("127.0.0.1", 9876)).is_err(),
+        "something listens on the viewer's port 9876: this test needs it free"
+    );
+    let out = descent()
+        .current_dir(cwd.path())
+        .env("PATH", path)
+        .args(["sim", "bakry2022", "--spawn", "--no-record", "--set", "end.max_time_s=1"])
+        .output()
+        .unwrap();
+    assert_ne!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let pid = std::fs::read_to_string(&pid_file).unwrap();
+    let pid = pid.trim();
+    std::thread::sleep(std::time::Duration::from_millis(200));
+    let alive = std::path::Path::new(&format!("/proc/{pid}")).exists()
+        && !std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap_or_default().contains(") Z ");
+    assert!(!alive, "the wrapper's viewer {pid} still runs");
+}

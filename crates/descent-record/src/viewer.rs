@@ -115,9 +115,9 @@ pub fn start(executable: &Executable, port: u16) -> Result<Viewer, ViewerError> 
             return Err(ViewerError::Exited { path, status, address });
         }
         if started.elapsed() >= START_TIMEOUT {
-            // Ours, and of no use: it must not linger.
-            let _ = child.kill();
-            let _ = child.wait();
+            // Ours, and of no use: it must not linger, nor what it started (a wrapper
+            // script's real viewer).
+            kill_group(&mut child);
             return Err(ViewerError::Silent { path, address });
         }
         std::thread::sleep(POLL);
@@ -137,6 +137,17 @@ fn launch(path: &Path, port: u16) -> std::io::Result<Child> {
     #[cfg(unix)]
     std::os::unix::process::CommandExt::process_group(&mut command, 0);
     command.spawn()
+}
+
+/// Kills `child` and every process of its group (it leads one), then reaps it.
+fn kill_group(child: &mut Child) {
+    #[cfg(unix)]
+    if let Ok(pid) = i32::try_from(child.id()) {
+        // SAFETY: signals the process group `child` leads; no memory is involved.
+        unsafe { libc::killpg(pid, libc::SIGKILL) };
+    }
+    let _ = child.kill();
+    let _ = child.wait();
 }
 
 fn listening(address: SocketAddr) -> bool {
@@ -163,18 +174,15 @@ fn is_executable(path: &Path) -> bool {
 /// The version `path --version` prints (`rerun-cli 0.36.3 (…)`), waited for at most
 /// `VERSION_TIMEOUT`.
 fn version_of(path: &Path) -> Option<String> {
-    let mut child = Command::new(path)
-        .arg("--version")
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .ok()?;
+    let mut command = Command::new(path);
+    command.arg("--version").stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::null());
+    #[cfg(unix)]
+    std::os::unix::process::CommandExt::process_group(&mut command, 0);
+    let mut child = command.spawn().ok()?;
     let started = Instant::now();
     while child.try_wait().ok()?.is_none() {
         if started.elapsed() >= VERSION_TIMEOUT {
-            let _ = child.kill();
-            let _ = child.wait();
+            kill_group(&mut child);
             return None;
         }
         std::thread::sleep(POLL);
