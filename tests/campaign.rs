@@ -559,3 +559,33 @@ fn a_grid_beyond_the_cap_is_refused_at_once() {
     // It was 7.8 GB and 112 s of scenarios before any flight.
     assert!(start.elapsed() < std::time::Duration::from_secs(10));
 }
+
+#[cfg(unix)]
+#[test]
+fn printed_commands_run_as_printed_for_a_path_with_spaces_and_a_set_in_its_name() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("atmospheres")).unwrap();
+    std::fs::write(dir.path().join("atmospheres/mars_gram_2010_nominal.csv"), GRAM).unwrap();
+    std::fs::write(dir.path().join("my case --set x.toml"), DISPERSED).unwrap();
+    let out = descent(dir.path())
+        .args(["mc", "my case --set x.toml", "--runs", "2", "--seed", "2", "--csv", "out.csv"])
+        .args(SHORT)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let printed =
+        stdout.lines().find_map(|l| l.split_once("reproduce a run alone: ")).map(|(_, c)| c.to_string());
+    let printed = printed.unwrap_or_else(|| panic!("{stdout}"));
+    assert!(printed.starts_with("descent sim 'my case --set x.toml' --set end.max_time_s=25"), "{printed}");
+    // The shell reads it back into the same words.
+    let binary = assert_cmd::cargo::cargo_bin("descent");
+    let status = std::process::Command::new("sh")
+        .arg("-c")
+        .arg(format!("{} --quiet --no-record", printed.replacen("descent", &binary.display().to_string(), 1)))
+        .current_dir(dir.path())
+        .status()
+        .unwrap();
+    assert!(matches!(status.code(), Some(0 | 1)), "{printed}: {status}");
+    descent(dir.path()).args(["summarize", "out.csv"]).assert().success();
+}

@@ -311,16 +311,28 @@ fn campaign_id(base: &Scenario, dispersions: &Dispersions, campaign: &CampaignOp
     }
 }
 
-/// The scenario as `descent sim` takes it: the argument and its `--set`s.
+/// The scenario as `descent sim` takes it: the argument and its `--set`s, each quoted as a
+/// shell needs it (a path with a space, a set with quotes), so a printed command runs as is.
 fn scenario_argument(base: &Scenario) -> String {
     let mut argument = match &base.source.origin {
         descent_scenario::Origin::Builtin(name) => name.to_string(),
-        descent_scenario::Origin::File(path) => path.display().to_string(),
+        descent_scenario::Origin::File(path) => shell_word(&path.display().to_string()),
     };
     for o in &base.overrides {
-        argument += &format!(" --set {}", o.text);
+        argument += &format!(" --set {}", shell_word(&o.text));
     }
     argument
+}
+
+/// `word` as a POSIX shell reads it back: unchanged when no character in it is special to
+/// the shell, else in single quotes (a quote inside written `'\''`).
+pub fn shell_word(word: &str) -> String {
+    let plain = |c: char| c.is_ascii_alphanumeric() || "-_./=:+,@%".contains(c);
+    if !word.is_empty() && word.chars().all(plain) {
+        word.to_string()
+    } else {
+        format!("'{}'", word.replace('\'', "'\\''"))
+    }
 }
 
 /// Re-flies the worst runs with a recording each (the results are bit-identical).
@@ -346,6 +358,21 @@ fn record_worst(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::shell_word;
+
+    #[test]
+    fn words_are_quoted_only_where_a_shell_needs_it() {
+        assert_eq!(shell_word("scenarios/case.toml"), "scenarios/case.toml");
+        assert_eq!(shell_word("control.a_alpha=4"), "control.a_alpha=4");
+        assert_eq!(shell_word("my case.toml"), "'my case.toml'");
+        assert_eq!(shell_word("a'b"), "'a'\\''b'");
+        assert_eq!(shell_word("x --set y"), "'x --set y'");
+        assert_eq!(shell_word(""), "''");
+    }
 }
 
 #[cfg(feature = "rerun")]

@@ -241,22 +241,35 @@ impl std::str::FromStr for Range {
             if count == 0 || count > 10_000 {
                 return Err(bad("COUNT must be 1 to 10000".into()));
             }
+            if !start.is_finite() || !stop.is_finite() {
+                return Err(bad("START and STOP must be finite numbers".into()));
+            }
             if log && (start <= 0.0 || stop <= 0.0) {
                 return Err(bad("a logarithmic range needs START, STOP > 0".into()));
             }
-            (0..count)
+            let values: Vec<f64> = (0..count)
                 .map(|i| {
                     let f = if count == 1 { 0.0 } else { i as f64 / (count - 1) as f64 };
                     let v = match (i, log) {
                         // The ends exactly as given (exp(ln x) need not be x).
                         (0, _) => start,
                         (i, _) if i + 1 == count => stop,
-                        (_, true) => start * (stop / start).powf(f),
+                        // In logarithms only where the ratio overflows (many hundred decades),
+                        // so the usual ranges keep their values to the bit.
+                        (_, true) => match start * (stop / start).powf(f) {
+                            v if v.is_finite() => v,
+                            _ => (start.ln() + f * (stop.ln() - start.ln())).exp(),
+                        },
                         (_, false) => start + f * (stop - start),
                     };
-                    toml::Value::Float(v)
+                    v
                 })
-                .collect()
+                .collect();
+            // What a user never typed (an overflow to inf) is never swept.
+            if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+                return Err(bad(format!("the range gives {v}: give ends whose span is a finite number")));
+            }
+            values.into_iter().map(toml::Value::Float).collect()
         } else if !log && parts.len() == 1 {
             spec.split(',').map(|v| doc::parse_value(v.trim())).collect()
         } else {
