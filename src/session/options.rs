@@ -250,7 +250,7 @@ impl std::str::FromStr for Range {
             let values: Vec<f64> = (0..count)
                 .map(|i| {
                     let f = if count == 1 { 0.0 } else { i as f64 / (count - 1) as f64 };
-                    let v = match (i, log) {
+                    match (i, log) {
                         // The ends exactly as given (exp(ln x) need not be x).
                         (0, _) => start,
                         (i, _) if i + 1 == count => stop,
@@ -261,8 +261,7 @@ impl std::str::FromStr for Range {
                             _ => (start.ln() + f * (stop.ln() - start.ln())).exp(),
                         },
                         (_, false) => start + f * (stop - start),
-                    };
-                    v
+                    }
                 })
                 .collect();
             // What a user never typed (an overflow to inf) is never swept.
