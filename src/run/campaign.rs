@@ -360,21 +360,6 @@ fn record_worst(
     Ok(())
 }
 
-#[cfg(test)]
-mod tests {
-    use super::shell_word;
-
-    #[test]
-    fn words_are_quoted_only_where_a_shell_needs_it() {
-        assert_eq!(shell_word("scenarios/case.toml"), "scenarios/case.toml");
-        assert_eq!(shell_word("control.a_alpha=4"), "control.a_alpha=4");
-        assert_eq!(shell_word("my case.toml"), "'my case.toml'");
-        assert_eq!(shell_word("a'b"), "'a'\\''b'");
-        assert_eq!(shell_word("x --set y"), "'x --set y'");
-        assert_eq!(shell_word(""), "''");
-    }
-}
-
 #[cfg(feature = "rerun")]
 fn record_one(scenario: Scenario, path: &Path, law: Option<LawHandle>) -> Result<(), Failure> {
     use descent_record::rerun::{RerunRecorder, RerunTarget};
@@ -518,5 +503,20 @@ impl CsvOut {
 
     fn finish(&mut self) -> anyhow::Result<()> {
         self.table.finish().context("writing the campaign CSV")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::shell_word;
+
+    #[test]
+    fn words_are_quoted_only_where_a_shell_needs_it() {
+        assert_eq!(shell_word("scenarios/case.toml"), "scenarios/case.toml");
+        assert_eq!(shell_word("control.a_alpha=4"), "control.a_alpha=4");
+        assert_eq!(shell_word("my case.toml"), "'my case.toml'");
+        assert_eq!(shell_word("a'b"), "'a'\\''b'");
+        assert_eq!(shell_word("x --set y"), "'x --set y'");
+        assert_eq!(shell_word(""), "''");
     }
 }
