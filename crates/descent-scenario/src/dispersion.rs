@@ -100,10 +100,17 @@ impl Dispersions {
     /// Reads `[dispersions]` of `scenario` (nested or dotted keys), checking that every key
     /// names a numeric value of the scenario and every spec is well formed.
     pub fn parse(scenario: &Scenario) -> Result<Self, ScenarioError> {
+        Self::parse_within(scenario, None)
+    }
+
+    /// [`Dispersions::parse`], also checking every spread against its key's own rule with
+    /// `accepts` (whether the scenario accepts a value at a key, and why not): what loading a
+    /// scenario does, so a draw never fails later.
+    pub fn parse_within(scenario: &Scenario, accepts: Option<Accepts<'_>>) -> Result<Self, ScenarioError> {
         let mut problems = Vec::new();
         let mut out = Dispersions::default();
         if let Some(table) = &scenario.dispersions {
-            collect(table, "", scenario, &mut out, &mut problems);
+            collect(table, "", scenario, accepts, &mut out, &mut problems);
         }
         if problems.is_empty() {
             Ok(out)
@@ -236,6 +243,7 @@ fn collect(
     table: &toml::Table,
     prefix: &str,
     scenario: &Scenario,
+    accepts: Option<Accepts<'_>>,
     out: &mut Dispersions,
     problems: &mut Vec<(String, String)>,
 ) {
@@ -264,10 +272,13 @@ fn collect(
         }
         let is_leaf = inner.contains_key("normal") || inner.contains_key("uniform");
         if !is_leaf {
-            collect(inner, &key, scenario, out, problems);
+            collect(inner, &key, scenario, accepts, out, problems);
             continue;
         }
-        match leaf(&key, inner, scenario).and_then(|spread| within_rule(&key, spread, scenario)) {
+        let checked = leaf(&key, inner, scenario).and_then(|spread| {
+            accepts.map_or(Ok(spread.clone()), |accepts| within_rule(&key, spread, accepts))
+        });
+        match checked {
             Ok(spread) => {
                 out.keys.insert(key, spread);
             }
@@ -286,9 +297,9 @@ const NEGLIGIBLE_TAIL: f64 = 1e-9;
 /// the other keys at their nominal values): a uniform's whole range, a normal but for at most
 /// [`MAX_PROBABILITY_OUTSIDE_RULE`]. What a key accepts is taken to be an interval around its
 /// nominal value, so the ends (and, for a normal, where its tails leave the rule) decide.
-fn within_rule(key: &str, spread: Spread, scenario: &Scenario) -> Result<Spread, DispersionError> {
+fn within_rule(key: &str, spread: Spread, accepts: Accepts<'_>) -> Result<Spread, DispersionError> {
     let path = KeyPath::parse(key)?;
-    let refusal = |x: f64| accepts(scenario, &path, x).err();
+    let refusal = |x: f64| accepts(&path, x).err();
     match spread {
         Spread::Uniform { min, max } => {
             // The rule's message starts with the value it refused.
@@ -334,17 +345,7 @@ fn within_rule(key: &str, spread: Spread, scenario: &Scenario) -> Result<Spread,
 }
 
 /// Whether the scenario accepts `value` at `key` (why not, if it does not).
-fn accepts(scenario: &Scenario, key: &KeyPath, value: f64) -> Result<(), String> {
-    let set =
-        Override { path: key.clone(), value: toml::Value::Float(value), text: format!("{key}={value}") };
-    match super::validate::rebuild(scenario, set) {
-        Ok(_) => Ok(()),
-        Err(ScenarioError::Invalid { problems, .. }) => {
-            Err(problems.first().map_or_else(String::new, |p| p.message.clone()))
-        }
-        Err(e) => Err(e.to_string()),
-    }
-}
+pub type Accepts<'a> = &'a dyn Fn(&KeyPath, f64) -> Result<(), String>;
 
 /// Where, between `inside` (accepted) and `outside` (refused), the rule's edge lies.
 fn rule_edge(accepted: impl Fn(f64) -> bool, mut inside: f64, mut outside: f64) -> f64 {

@@ -177,11 +177,26 @@ fn build_from(
             // first load: a campaign run's drawn values or a set during a run leave them as
             // they were checked, and checking them again per run would cost a campaign time.)
             if check_events && scenario.dispersions.is_some() {
-                super::dispersion::Dispersions::parse(&scenario)?;
+                let accepts = |key: &KeyPath, value: f64| accepts(&scenario, key, value);
+                super::dispersion::Dispersions::parse_within(&scenario, Some(&accepts))?;
             }
             Ok(scenario)
         }
         _ => Err(invalid(checker.problems)),
+    }
+}
+
+/// Whether `scenario` accepts `value` at `key` (why not, if it does not): a dispersion's
+/// draws are checked with it.
+fn accepts(scenario: &Scenario, key: &KeyPath, value: f64) -> Result<(), String> {
+    let set =
+        Override { path: key.clone(), value: toml::Value::Float(value), text: format!("{key}={value}") };
+    match rebuild(scenario, set) {
+        Ok(_) => Ok(()),
+        Err(ScenarioError::Invalid { problems, .. }) => {
+            Err(problems.first().map_or_else(String::new, |p| p.message.clone()))
+        }
+        Err(e) => Err(e.to_string()),
     }
 }
 
