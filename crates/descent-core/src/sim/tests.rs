@@ -242,6 +242,25 @@ fn a_pulse_as_long_as_the_clock_goes_stays_on_instead_of_wrapping() {
 }
 
 #[test]
+fn a_replay_that_cannot_go_on_ends_the_run_failed_with_its_reason() {
+    let mut sim = PaperSim::new(scenario(|c| c.end.max_time_ns = ticks(20.0)));
+    sim.advance_to(ticks(2.0), &mut ());
+    sim.fail_replay("command 3 refused".into(), &mut ());
+    assert!(
+        matches!(sim.status(), Status::Failed(SimError::Replay { message, .. }) if message == "command 3 refused")
+    );
+    let summary = sim.summary();
+    assert_eq!(summary.end_reason, crate::sim::RunEnd::Failed);
+    assert!(summary.error.is_some_and(|e| e.contains("the journal does not replay at t = 2")));
+    // An ended run stays as it ended.
+    let mut ended = PaperSim::new(scenario(|c| c.end.max_time_ns = ticks(1.0)));
+    ended.run(&mut ());
+    let before = ended.status().clone();
+    ended.fail_replay("late".into(), &mut ());
+    assert_eq!(*ended.status(), before);
+}
+
+#[test]
 fn manual_pulses_are_refused_outside_manual_mode() {
     let mut sim = PaperSim::new(scenario(|_| {}));
     let err = sim.apply(Command::Fire { jet: JetId::RollPlus, duration_ns: 1000 }, &mut ()).unwrap_err();
