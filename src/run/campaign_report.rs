@@ -107,18 +107,22 @@ pub fn identity_cells(id: &CampaignId, scenario_hash: &str) -> [String; CAMPAIGN
     ]
 }
 
+/// A CSV that is not a campaign's of this version, or a cell of its identity that is wrong.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct NotACampaignCsv(pub String);
+
 /// The campaign [`identity_cells`] wrote (the content hash is only compared).
-pub fn id_of_cells(cells: &[String; CAMPAIGN_COLUMNS.len()]) -> Result<CampaignId, String> {
-    let whole = |at: usize| {
-        cells[at]
-            .parse::<u64>()
-            .map_err(|_| format!("{} `{}` is not a whole number", CAMPAIGN_COLUMNS[at], cells[at]))
+pub fn id_of_cells(cells: &[String; CAMPAIGN_COLUMNS.len()]) -> Result<CampaignId, NotACampaignCsv> {
+    let bad = |at: usize, what: &str| {
+        NotACampaignCsv(format!("{} `{}` is not {what}", CAMPAIGN_COLUMNS[at], cells[at]))
     };
+    let whole = |at: usize| cells[at].parse::<u64>().map_err(|_| bad(at, "a whole number"));
     let limit = |at: usize| match cells[at].parse::<f64>() {
         Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
-        _ => Err(format!("{} `{}` is not a finite number >= 0", CAMPAIGN_COLUMNS[at], cells[at])),
+        _ => Err(bad(at, "a finite number >= 0")),
     };
-    let count = |at: usize| whole(at).and_then(|n| usize::try_from(n).map_err(|e| e.to_string()));
+    let count = |at: usize| whole(at).and_then(|n| usize::try_from(n).map_err(|_| bad(at, "a count")));
     Ok(CampaignId {
         argument: cells[0].clone(),
         seed: whole(1)?,

@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use super::campaign::CAMPAIGN_COLUMNS;
-use super::campaign_report::{self, InvalidDraw, RowOutcome, RunRow};
+use super::campaign_report::{self, InvalidDraw, NotACampaignCsv, RowOutcome, RunRow};
 use crate::session::{Failure, Outcome, print, say};
 use descent_core::control::{JetFault, JetId};
 use descent_core::sim::{EndReason, RunEnd};
@@ -141,12 +141,14 @@ fn whole_lines(text: &str) -> &str {
 struct Columns(BTreeMap<String, usize>);
 
 impl Columns {
-    fn of(header: &csv::StringRecord) -> Result<Self, String> {
+    fn of(header: &csv::StringRecord) -> Result<Self, NotACampaignCsv> {
         let positions: BTreeMap<String, usize> =
             header.iter().enumerate().map(|(at, name)| (name.to_string(), at)).collect();
         for column in ["run_index", "run_seed", "end_reason"].iter().chain(CAMPAIGN_COLUMNS.iter()) {
             if !positions.contains_key(*column) {
-                return Err(format!("not a campaign CSV of this version (no `{column}` column)"));
+                return Err(NotACampaignCsv(format!(
+                    "not a campaign CSV of this version (no `{column}` column)"
+                )));
             }
         }
         Ok(Self(positions))

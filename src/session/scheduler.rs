@@ -32,12 +32,23 @@ impl std::str::FromStr for ShardSpec {
     }
 }
 
+/// Why `--shard auto` cannot tell the shard (the message names the variables it read).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct ShardError(String);
+
+impl From<String> for ShardError {
+    fn from(message: String) -> Self {
+        Self(message)
+    }
+}
+
 /// The shard, and where it came from (a line for stderr) when the scheduler gave it.
 pub type Resolved = (Shard, Option<String>);
 
 impl ShardSpec {
     /// The shard this process flies; `env` reads a variable of the environment.
-    pub fn resolve(self, env: impl Fn(&str) -> Option<String>) -> Result<Resolved, String> {
+    pub fn resolve(self, env: impl Fn(&str) -> Option<String>) -> Result<Resolved, ShardError> {
         let count = match self {
             Self::Fixed(shard) => return Ok((shard, None)),
             Self::Auto { count } => count,
@@ -51,24 +62,29 @@ impl ShardSpec {
         } else {
             return Err("--shard auto: none of SLURM_ARRAY_TASK_ID (Slurm), JOB_COMPLETION_INDEX \
                         (Kubernetes) or AWS_BATCH_JOB_ARRAY_INDEX (AWS Batch) is set; give --shard I/N"
-                .to_string());
+                .to_string()
+                .into());
         };
         if shard.index == 0 || shard.index > shard.count {
-            return Err(format!("--shard auto: {source} gives shard {} of {}", shard.index, shard.count));
+            return Err(
+                format!("--shard auto: {source} gives shard {} of {}", shard.index, shard.count).into()
+            );
         }
         Ok((shard, Some(format!("--shard auto: shard {}/{} from {source}", shard.index, shard.count))))
     }
 }
 
-fn whole(name: &str, text: &str) -> Result<u64, String> {
-    text.trim().parse::<u64>().map_err(|_| format!("--shard auto: {name}={text:?} is not a whole number"))
+fn whole(name: &str, text: &str) -> Result<u64, ShardError> {
+    text.trim()
+        .parse::<u64>()
+        .map_err(|_| format!("--shard auto: {name}={text:?} is not a whole number").into())
 }
 
 /// The count the scheduler says, checked against the one `auto/N` gives.
-fn agreed_count(said: u64, given: Option<u64>, source: &str) -> Result<u64, String> {
+fn agreed_count(said: u64, given: Option<u64>, source: &str) -> Result<u64, ShardError> {
     match given {
         Some(given) if given != said => {
-            Err(format!("--shard auto/{given}: the scheduler says {said} tasks ({source})"))
+            Err(format!("--shard auto/{given}: the scheduler says {said} tasks ({source})").into())
         }
         _ => Ok(said),
     }
@@ -79,7 +95,7 @@ fn slurm(
     id: &str,
     env: &impl Fn(&str) -> Option<String>,
     given: Option<u64>,
-) -> Result<(Shard, String), String> {
+) -> Result<(Shard, String), ShardError> {
     let id = whole("SLURM_ARRAY_TASK_ID", id)?;
     let needed = |name: &str| {
         env(name).ok_or_else(|| format!("--shard auto: SLURM_ARRAY_TASK_ID is set but {name} is not"))
@@ -89,14 +105,14 @@ fn slurm(
     let step = env("SLURM_ARRAY_TASK_STEP").map_or(Ok(1), |s| whole("SLURM_ARRAY_TASK_STEP", &s))?;
     let source = format!("SLURM_ARRAY_TASK_ID={id} (MIN {min}, STEP {step}, COUNT {count})");
     if step == 0 || id < min || !(id - min).is_multiple_of(step) {
-        return Err(format!("--shard auto: {source} is not a task of the array"));
+        return Err(format!("--shard auto: {source} is not a task of the array").into());
     }
     let count = agreed_count(count, given, &source)?;
     Ok((Shard { index: (id - min) / step + 1, count }, source))
 }
 
 /// A Kubernetes Indexed Job: a 0-based index; the count is not exported, so `auto/N` gives it.
-fn kubernetes(index: &str, given: Option<u64>) -> Result<(Shard, String), String> {
+fn kubernetes(index: &str, given: Option<u64>) -> Result<(Shard, String), ShardError> {
     let index = whole("JOB_COMPLETION_INDEX", index)?;
     let count = given.ok_or_else(|| {
         "--shard auto: JOB_COMPLETION_INDEX is set but Kubernetes does not export the job's \
@@ -111,10 +127,13 @@ fn aws_batch(
     index: &str,
     env: &impl Fn(&str) -> Option<String>,
     given: Option<u64>,
-) -> Result<(Shard, String), String> {
+) -> Result<(Shard, String), ShardError> {
     let index = whole("AWS_BATCH_JOB_ARRAY_INDEX", index)?;
-    let size = env("AWS_BATCH_JOB_ARRAY_SIZE")
-        .ok_or("--shard auto: AWS_BATCH_JOB_ARRAY_INDEX is set but AWS_BATCH_JOB_ARRAY_SIZE is not")?;
+    let size = env("AWS_BATCH_JOB_ARRAY_SIZE").ok_or_else(|| {
+        ShardError::from(
+            "--shard auto: AWS_BATCH_JOB_ARRAY_INDEX is set but AWS_BATCH_JOB_ARRAY_SIZE is not".to_string(),
+        )
+    })?;
     let size = whole("AWS_BATCH_JOB_ARRAY_SIZE", &size)?;
     let source = format!("AWS_BATCH_JOB_ARRAY_INDEX={index} (SIZE {size})");
     let count = agreed_count(size, given, &source)?;
@@ -128,7 +147,7 @@ mod tests {
     fn resolve(spec: &str, vars: &[(&str, &str)]) -> Result<(u64, u64), String> {
         let spec: ShardSpec = spec.parse().map_err(|e: super::super::options::OptionError| e.why)?;
         let env = |name: &str| vars.iter().find(|(k, _)| *k == name).map(|(_, v)| v.to_string());
-        spec.resolve(env).map(|(s, _)| (s.index, s.count))
+        spec.resolve(env).map(|(s, _)| (s.index, s.count)).map_err(|e| e.to_string())
     }
 
     #[test]
