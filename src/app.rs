@@ -74,7 +74,8 @@ pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
             law_check::run(&args.command, args.law_timeout, args.law_start_timeout)
         }
         Some(Command::Summarize(args)) => summarize::run(&summarize::SummarizeOptions {
-            csvs: args.csvs.clone(),
+            files: args.files.clone(),
+            parquet: args.parquet.clone(),
             json: args.json,
             missing: args.missing,
         }),

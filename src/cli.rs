@@ -10,6 +10,7 @@ use crate::session::EXIT_CODES;
 use crate::session::law::{LawAddress, LawOptions};
 use crate::session::options::{
     CampaignOptions, ConsoleOptions, OutputOptions, Range, RecordOptions, RunIndices, Shard, SweepOptions,
+    TablePaths,
 };
 use crate::session::scheduler::ShardSpec;
 use descent_core::control::external::FaultPolicy;
@@ -191,6 +192,10 @@ pub struct McArgs {
     /// Write one row per run (sorted by run index) with every dispersed value and outcome
     #[arg(long, value_name = "PATH")]
     pub csv: Option<PathBuf>,
+    /// Write the same rows as a Parquet file (typed columns; written to PATH.partial and
+    /// renamed when the campaign ends)
+    #[arg(long, value_name = "PATH")]
+    pub parquet: Option<PathBuf>,
     /// Run only the I-th of N contiguous blocks of the run indices (1-based); `auto` reads it
     /// from a Slurm, Kubernetes or AWS Batch array job (`auto/N` where the count is not exported)
     #[arg(long, value_name = "I/N|auto")]
@@ -223,9 +228,13 @@ campaign writes.";
 
 #[derive(Debug, Args)]
 pub struct SummarizeArgs {
-    /// Campaign CSVs written by `descent mc --csv` (shards in any order)
-    #[arg(value_name = "CSV", required = true)]
-    pub csvs: Vec<PathBuf>,
+    /// Campaign files written by `descent mc --csv` or `--parquet` (shards in any order; CSV
+    /// and Parquet may be mixed, told apart by their content)
+    #[arg(value_name = "FILE", required = true)]
+    pub files: Vec<PathBuf>,
+    /// Write the joined campaign (every column of every row, in run order) as one Parquet file
+    #[arg(long, value_name = "PATH")]
+    pub parquet: Option<PathBuf>,
     /// Print the summary as one JSON object
     #[arg(long)]
     pub json: bool,
@@ -246,6 +255,9 @@ pub struct SweepArgs {
     /// Write the outcome table as CSV
     #[arg(long, value_name = "PATH")]
     pub csv: Option<PathBuf>,
+    /// Write the outcome table as a Parquet file (typed columns)
+    #[arg(long, value_name = "PATH")]
+    pub parquet: Option<PathBuf>,
     /// Worker threads (default: all cores)
     #[arg(long, value_name = "J")]
     pub jobs: Option<usize>,
@@ -380,7 +392,7 @@ impl McArgs {
             jobs: args.jobs,
             shard,
             run_indices: self.run_indices.clone(),
-            csv: args.csv.clone(),
+            tables: TablePaths { csv: args.csv.clone(), parquet: args.parquet.clone() },
             record_worst: args.record_worst,
             min_pass_rate: args.min_pass_rate,
             quiet: args.quiet,
@@ -390,6 +402,7 @@ impl McArgs {
 
 impl From<&SweepArgs> for SweepOptions {
     fn from(args: &SweepArgs) -> Self {
-        Self { ranges: args.set_range.clone(), csv: args.csv.clone(), jobs: args.jobs }
+        let tables = TablePaths { csv: args.csv.clone(), parquet: args.parquet.clone() };
+        Self { ranges: args.set_range.clone(), tables, jobs: args.jobs }
     }
 }

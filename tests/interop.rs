@@ -294,3 +294,50 @@ fn a_rewound_flight_reads_back_as_the_final_flight() {
     let report = String::from_utf8_lossy(&out.stdout);
     assert!(!out.status.success() && report.contains("FAIL b/attitude/alpha_rad"), "{report}");
 }
+
+/// Runs the pyarrow checker on a Parquet file against its CSV, with metadata it must hold.
+#[cfg(feature = "parquet")]
+fn pyarrow_check(python: &Path, parquet: &Path, csv: &Path, metadata: &[&str]) -> Output {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/interop/check_parquet.py");
+    Command::new(python).arg(script).arg(parquet).arg(csv).args(metadata).output().unwrap()
+}
+
+/// pyarrow reads a campaign's Parquet file (and a joined one) as the CSV of the same
+/// campaign: every column, with its type, every value bit for bit, and the campaign in the
+/// file's metadata; a file that differs from the CSV in one cell fails the check.
+#[cfg(feature = "parquet")]
+#[test]
+#[ignore = "needs the official Python reader (see the module docs)"]
+fn parquet_reads_in_pyarrow_as_the_csv_of_the_same_campaign() {
+    let Some(python) = python() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let descent = |args: &[&str]| {
+        let out =
+            Command::new(env!("CARGO_BIN_EXE_descent")).args(args).current_dir(dir.path()).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    };
+    let campaign = ["mc", "bakry2022-dispersed", "--runs", "40", "--seed", "11", "--quiet"];
+    let short = ["--set", "end.max_time_s=30"];
+    descent(&[&campaign[..], &short, &["--csv", "all.csv", "--parquet", "all.parquet"]].concat());
+    descent(&[&campaign[..], &short, &["--shard", "1/2", "--parquet", "s1.parquet"]].concat());
+    descent(&[&campaign[..], &short, &["--shard", "2/2", "--csv", "s2.csv"]].concat());
+    descent(&["summarize", "s2.csv", "s1.parquet", "--parquet", "joined.parquet"]);
+    let metadata = [
+        "descent.scenario=bakry2022-dispersed",
+        r#"descent.overrides=["end.max_time_s=30"]"#,
+        "descent.seed=11",
+    ];
+    for file in ["all.parquet", "joined.parquet"] {
+        let out = pyarrow_check(&python, &dir.path().join(file), &dir.path().join("all.csv"), &metadata);
+        let report = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{file}: {report}{}", String::from_utf8_lossy(&out.stderr));
+        assert!(report.contains("ok: 40 rows"), "{report}");
+    }
+    // The check can fail: one cell changed in the CSV.
+    let text = std::fs::read_to_string(dir.path().join("all.csv")).unwrap();
+    let changed = text.replacen(",time_limit,", ",parachute,", 1);
+    assert_ne!(changed, text);
+    std::fs::write(dir.path().join("changed.csv"), changed).unwrap();
+    let out = pyarrow_check(&python, &dir.path().join("all.parquet"), &dir.path().join("changed.csv"), &[]);
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stdout).contains("column end_reason"));
+}

@@ -14,13 +14,15 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::campaign_report::{self, CampaignId, InvalidDraw, Limits, RowOutcome, RunRow};
 use super::ordered;
+use super::tables::RowsOut;
 use crate::session::law::{LawHandle, LawOptions, WorkerLaws};
+use crate::session::options::TablePaths;
 use crate::session::options::{CampaignOptions, RunIndices};
 use crate::session::outputs::{RECORDINGS_FOLDER, default_recording_path};
 use crate::session::{Failure, Finished, Flight, Interrupt, Outcome, interrupt, print, say};
 use descent_core::control::{JetFault, JetId};
 use descent_core::sim::{EndReason, RunEnd, Summary};
-use descent_record::{CsvTable, Recorder, shortest};
+use descent_record::{ColumnKind, Recorder, shortest};
 use descent_scenario::Scenario;
 use descent_scenario::dispersion::{DispersionError, Dispersions, Draw};
 
@@ -139,17 +141,14 @@ pub fn run(base: Scenario, campaign: &CampaignOptions, law: &LawOptions) -> Resu
         return Err(Failure::setup(anyhow::anyhow!("--runs must be at least 1")));
     }
     let indices = flown_indices(campaign).map_err(Failure::setup)?;
-    let csv = match &campaign.csv {
-        Some(path) => {
-            crate::session::outputs::refuse_overwriting(&base, &[], &[("--csv", path)])?;
-            let id = campaign_id(&base, &dispersions, campaign);
-            let external = base.config.control.mode == descent_core::control::ControlMode::External;
-            Some(
-                CsvOut::create(path, &dispersions, &id, &base.content_hash(), external)
-                    .map_err(Failure::setup)?,
-            )
-        }
-        None => None,
+    crate::session::outputs::refuse_overwriting(&base, &[], &campaign.tables.flagged())?;
+    let table = {
+        let id = campaign_id(&base, &dispersions, campaign);
+        let external = base.config.control.mode == descent_core::control::ControlMode::External;
+        let hash = base.content_hash();
+        let metadata = metadata(&base, campaign, &hash);
+        RunTable::create(&campaign.tables, &dispersions, &id, &metadata, &hash, external)
+            .map_err(Failure::setup)?
     };
     interrupt::install();
     let pool = rayon::ThreadPoolBuilder::new()
@@ -158,27 +157,28 @@ pub fn run(base: Scenario, campaign: &CampaignOptions, law: &LawOptions) -> Resu
         .map_err(|e| Failure::setup(anyhow::anyhow!("cannot start the worker threads: {e}")))?;
     let progress = progress_bar(indices.count(), campaign.quiet);
     let started = Instant::now();
-    let laws = WorkerLaws::new(&base, law, campaign.csv.clone(), pool.current_num_threads());
+    let laws = WorkerLaws::new(&base, law, campaign.tables.first(), pool.current_num_threads());
     let fly = |k| {
         let result = run_one(&base, &dispersions, campaign.seed, indices.nth(k), &laws);
         let interrupted =
             result.summary.as_ref().is_some_and(|s| s.end_reason == RunEnd::Ended(EndReason::Interrupted));
         (!interrupted).then_some(result)
     };
-    let mut kept = Kept { csv, rows: Vec::new(), progress: &progress, laws: &laws, flushed: Instant::now() };
+    let mut kept =
+        Kept { table, rows: Vec::new(), progress: &progress, laws: &laws, flushed: Instant::now() };
     ordered::fly_in_order(&pool, 0..indices.count(), fly, interrupt::requested, &mut kept);
     progress.finish_and_clear();
     let elapsed_s = started.elapsed().as_secs_f64();
     let interrupted = interrupt::requested();
-    let Kept { csv, rows, .. } = kept;
-    // The summary comes from the rows as they were flown: a CSV that could not be written
-    // (a full disk) is reported after it, not instead of it.
-    let csv_error = csv.and_then(|mut csv| csv.finish().err());
+    let Kept { table, rows, .. } = kept;
+    // The summary comes from the rows as they were flown: a table that could not be
+    // written (a full disk) is reported after it, not instead of it.
+    let table_error = table.and_then(|mut table| table.finish().err());
     let jobs = pool.current_num_threads();
     if !campaign.quiet {
         print(&report(&base, &dispersions, campaign, &rows, jobs, elapsed_s))?;
     }
-    if let Some(error) = csv_error {
+    if let Some(error) = table_error {
         return Err(Failure::running(error));
     }
     if campaign.record_worst > 0 && !interrupted {
@@ -200,10 +200,11 @@ pub fn run(base: Scenario, campaign: &CampaignOptions, law: &LawOptions) -> Resu
     }
 }
 
-/// What a campaign keeps of its runs as they come in index order: the CSV, which grows as
-/// they do (flushed at least once a second), and a few numbers per run for the summary.
+/// What a campaign keeps of its runs as they come in index order: the table, whose CSV
+/// grows as they do (flushed at least once a second), and a few numbers per run for the
+/// summary.
 struct Kept<'a> {
-    csv: Option<CsvOut>,
+    table: Option<RunTable>,
     rows: Vec<RunRow>,
     progress: &'a ProgressBar,
     laws: &'a WorkerLaws<'a>,
@@ -215,10 +216,10 @@ pub const FLUSH_EVERY: Duration = Duration::from_secs(1);
 
 impl Kept<'_> {
     fn flush_when_due(&mut self) {
-        if let Some(csv) = &mut self.csv
+        if let Some(table) = &mut self.table
             && self.flushed.elapsed() >= FLUSH_EVERY - ordered::IDLE_EVERY
         {
-            csv.table.flush();
+            table.out.flush();
             self.flushed = Instant::now();
         }
     }
@@ -227,15 +228,15 @@ impl Kept<'_> {
 impl ordered::Sink<RunResult> for Kept<'_> {
     fn deliver(&mut self, result: RunResult) {
         self.progress.inc(1);
-        if let Some(csv) = &mut self.csv {
+        if let Some(table) = &mut self.table {
             // The law's name and version are known once a worker has started it, which is
             // before its first run ends.
-            if let (Some(law), Some((name, version))) = (&mut csv.law, self.laws.identity())
+            if let (Some(law), Some((name, version))) = (&mut table.law, self.laws.identity())
                 && law[0].is_empty()
             {
                 *law = [name, version];
             }
-            csv.row(&result);
+            table.row(&result);
         }
         self.rows.push(result.row());
         self.flush_when_due();
@@ -380,9 +381,10 @@ fn record_one(_scenario: Scenario, _path: &Path, _law: Option<LawHandle>) -> Res
     Err(Failure::setup(anyhow::anyhow!("this build has no Rerun support (feature `rerun`)")))
 }
 
-/// The per-run CSV: index, seed, every dispersed value, the jet failures, the outcomes.
-struct CsvOut {
-    table: CsvTable,
+/// The per-run table (CSV, Parquet or both): index, seed, every dispersed value, the jet
+/// failures, the outcomes, the campaign's identity.
+struct RunTable {
+    out: RowsOut,
     keys: Vec<String>,
     jets: Vec<JetId>,
     /// The campaign's identity (its scenario, seed, runs, content hash, criteria): the same
@@ -420,14 +422,77 @@ pub const OUTCOMES: [&str; 18] = [
     "error",
 ];
 
-impl CsvOut {
+/// What a campaign's (or a sweep's) column holds, by its name: counts and indices are whole, the
+/// end reason, the faults and the names are labels, the error is text, the rest numbers.
+pub fn column_kind(name: &str) -> ColumnKind {
+    const WHOLE: [&str; 9] = [
+        "run_index",
+        "run_seed",
+        "pulses",
+        "steps",
+        "rhs_evaluations",
+        "campaign_seed",
+        "campaign_runs",
+        "campaign_dispersed_keys",
+        "campaign_jets_with_failures",
+    ];
+    const LABELS: [&str; 6] = [
+        "end_reason",
+        "campaign_scenario",
+        "campaign_scenario_hash",
+        "campaign_name",
+        "law_name",
+        "law_version",
+    ];
+    if WHOLE.contains(&name) {
+        ColumnKind::Whole
+    } else if LABELS.contains(&name) || name.ends_with("_failure") {
+        ColumnKind::Label
+    } else if name == "criteria_met" {
+        ColumnKind::Flag
+    } else if name == "error" {
+        ColumnKind::Text
+    } else {
+        ColumnKind::Real
+    }
+}
+
+/// The Parquet file's key-value metadata: what the campaign is, for a reader without the
+/// rows' identity columns at hand.
+fn metadata(base: &Scenario, campaign: &CampaignOptions, scenario_hash: &str) -> Vec<(String, String)> {
+    let scenario = match &base.source.origin {
+        descent_scenario::Origin::Builtin(name) => name.to_string(),
+        descent_scenario::Origin::File(path) => path.display().to_string(),
+    };
+    let overrides: Vec<&str> = base.overrides.iter().map(|o| o.text.as_str()).collect();
+    let shard = match (&campaign.run_indices, campaign.shard) {
+        (Some(indices), _) => format!("runs {}", indices.text()),
+        (None, Some(s)) => format!("{}/{}", s.index, s.count),
+        (None, None) => "all".to_string(),
+    };
+    [
+        ("scenario", scenario),
+        ("overrides", serde_json::to_string(&overrides).unwrap_or_default()),
+        ("scenario_hash", scenario_hash.to_string()),
+        ("seed", campaign.seed.to_string()),
+        ("runs", campaign.runs.to_string()),
+        ("shard", shard),
+        ("descent_version", env!("CARGO_PKG_VERSION").to_string()),
+    ]
+    .into_iter()
+    .map(|(key, value)| (format!("descent.{key}"), value))
+    .collect()
+}
+
+impl RunTable {
     fn create(
-        path: &Path,
+        paths: &TablePaths,
         dispersions: &Dispersions,
         id: &CampaignId,
+        metadata: &[(String, String)],
         scenario_hash: &str,
         external_law: bool,
-    ) -> anyhow::Result<Self> {
+    ) -> anyhow::Result<Option<Self>> {
         let jets: Vec<JetId> = dispersions.jets.keys().copied().collect();
         let mut header: Vec<String> = vec!["run_index".into(), "run_seed".into()];
         header.extend(dispersions.keys.keys().cloned());
@@ -440,11 +505,17 @@ impl CsvOut {
         if external_law {
             header.extend(LAW_COLUMNS.iter().map(|s| s.to_string()));
         }
-        let table = CsvTable::create(path, header)
-            .with_context(|| format!("cannot write CSV to {}", path.display()))?;
+        let columns: Vec<(String, ColumnKind)> = header
+            .into_iter()
+            .map(|name| {
+                let kind = column_kind(&name);
+                (name, kind)
+            })
+            .collect();
+        let Some(out) = RowsOut::create(paths, &columns, metadata)? else { return Ok(None) };
         let campaign = campaign_report::identity_cells(id, scenario_hash);
         let law = external_law.then(|| [String::new(), String::new()]);
-        Ok(Self { table, keys: dispersions.keys.keys().cloned().collect(), jets, campaign, law })
+        Ok(Some(Self { out, keys: dispersions.keys.keys().cloned().collect(), jets, campaign, law }))
     }
 
     fn row(&mut self, r: &RunResult) {
@@ -498,11 +569,11 @@ impl CsvOut {
         }
         fields.extend(self.campaign.iter().cloned());
         fields.extend(self.law.iter().flatten().cloned());
-        self.table.row(&fields);
+        self.out.row(&fields);
     }
 
     fn finish(&mut self) -> anyhow::Result<()> {
-        self.table.finish().context("writing the campaign CSV")
+        self.out.finish().context("writing the campaign's rows")
     }
 }
 

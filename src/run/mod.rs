@@ -14,3 +14,4 @@ pub mod ordered;
 pub mod report;
 pub mod summarize;
 pub mod sweep;
+pub mod tables;

@@ -4,7 +4,7 @@
 //! once; missing indices are reported.
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use super::campaign::CAMPAIGN_COLUMNS;
 use super::campaign_report::{self, InvalidDraw, NotACampaignCsv, RowOutcome, RunRow};
@@ -15,7 +15,10 @@ use descent_core::sim::{EndReason, RunEnd};
 /// What `descent summarize` is asked for.
 #[derive(Clone, Debug)]
 pub struct SummarizeOptions {
-    pub csvs: Vec<PathBuf>,
+    /// Campaign files: CSVs, Parquet files, or a mix.
+    pub files: Vec<PathBuf>,
+    /// Write the joined campaign, every column of every row, as one Parquet file.
+    pub parquet: Option<PathBuf>,
     pub json: bool,
     /// Print the command that flies the missing runs.
     pub missing: bool,
@@ -26,7 +29,16 @@ pub struct SummarizeOptions {
 const MAX_CAMPAIGN_RUNS: u64 = 1 << 48;
 
 pub fn run(options: &SummarizeOptions) -> Result<Outcome, Failure> {
-    let Campaign { identity, rows } = read_all(&options.csvs)?;
+    if let Some(out) = &options.parquet
+        && let Some(input) = options.files.iter().find(|input| crate::session::outputs::same_file(out, input))
+    {
+        return Err(Failure::setup(anyhow::anyhow!(
+            "the --parquet output {} would overwrite the input {}",
+            out.display(),
+            input.display()
+        )));
+    }
+    let (Campaign { identity, rows }, first_indices) = read_all(&options.files)?;
     // Everything the summary says of the campaign is in its rows: no scenario is read.
     let id = campaign_report::id_of_cells(&identity).map_err(|e| Failure::setup(anyhow::anyhow!(e)))?;
     let runs = id.planned_runs;
@@ -51,6 +63,9 @@ pub fn run(options: &SummarizeOptions) -> Result<Outcome, Failure> {
             text += &format!("{command}\n");
         }
         print(&text)?;
+    }
+    if let Some(out) = &options.parquet {
+        write_joined(&options.files, &first_indices, out, &identity)?;
     }
     if missing.is_empty() {
         return Ok(Outcome::Done);
@@ -88,48 +103,229 @@ struct Campaign {
     rows: Vec<RunRow>,
 }
 
-/// Every data row of every file, read into the few numbers the summary needs as it goes (a
-/// row's text is not kept); a header line repeated inside a file is skipped, so the shards
-/// may be given apart or concatenated. A last line without its newline is a row cut off by
-/// a kill: it is left out, with a note.
-fn read_all(paths: &[PathBuf]) -> Result<Campaign, Failure> {
+/// Every data row of every file (CSV or Parquet, told apart by their content), read into
+/// the few numbers the summary needs as it goes (a row's text is not kept). Also each
+/// file's first run index, the order in which the files join into one.
+fn read_all(paths: &[PathBuf]) -> Result<(Campaign, Vec<u64>), Failure> {
     let mut campaign: Option<Campaign> = None;
+    let mut first_indices = Vec::with_capacity(paths.len());
     for path in paths {
         let fail = |e: &dyn std::fmt::Display| Failure::setup(anyhow::anyhow!("{}: {e}", path.display()));
-        let text = descent_scenario::read_input(path).map_err(|e| fail(&e))?;
-        let whole = whole_lines(&text);
-        if whole.len() < text.len() && whole.contains('\n') {
-            say(&format!(
-                "{}: its last line is incomplete (a row cut off mid-write): left out",
-                path.display()
-            ));
-        }
-        let mut reader = csv::ReaderBuilder::new().has_headers(true).from_reader(whole.as_bytes());
-        let header = reader.headers().map_err(|e| fail(&e))?.clone();
-        let columns = Columns::of(&header).map_err(|e| fail(&e))?;
-        for (line, result) in reader.records().enumerate() {
-            let record = result.map_err(|e| fail(&e))?;
-            if record == header {
-                continue;
-            }
-            if record.len() != header.len() {
-                return Err(fail(&format!(
-                    "row {} has {} cells, the header {}",
-                    line + 2,
-                    record.len(),
-                    header.len()
-                )));
-            }
-            let identity = CAMPAIGN_COLUMNS.map(|c| columns.cell(&record, c).to_string());
-            let row = row_of(&columns, &record).map_err(|e| fail(&e))?;
+        let mut first = None;
+        each_row(path, summary_column, |columns, record| {
+            let identity = CAMPAIGN_COLUMNS.map(|c| columns.cell(record, c).to_string());
+            let row = row_of(columns, record).map_err(|e| fail(&e))?;
+            first = first.or(Some(row.run_index));
             match &mut campaign {
                 None => campaign = Some(Campaign { identity, rows: vec![row] }),
                 Some(campaign) if campaign.identity == identity => campaign.rows.push(row),
                 Some(campaign) => return Err(different_campaigns(&campaign.identity, &identity)),
             }
+            Ok(())
+        })?;
+        first_indices.push(first.unwrap_or(u64::MAX));
+    }
+    let campaign = campaign.ok_or_else(|| Failure::setup(anyhow::anyhow!("no runs in the files given")))?;
+    Ok((campaign, first_indices))
+}
+
+/// Whether the summary reads a column (a Parquet file's other columns are not decoded).
+fn summary_column(name: &str) -> bool {
+    const READ: [&str; 12] = [
+        "run_index",
+        "run_seed",
+        "end_reason",
+        "criteria_met",
+        "end_time_s",
+        "alpha_end_rad",
+        "omega_x_end_rad_s",
+        "alpha_settle_s",
+        "omega_x_settle_s",
+        "alpha_first_below_s",
+        "propellant_kg",
+        "error",
+    ];
+    READ.contains(&name)
+        || CAMPAIGN_COLUMNS.contains(&name)
+        || name.ends_with("_failure")
+        || name.ends_with("_failure_at_s")
+}
+
+/// Calls `visit` with every data row of a campaign file and where its columns are. A CSV's
+/// header line repeated inside it is skipped, so shards may be given apart or concatenated;
+/// a last line without its newline is a row cut off by a kill: it is left out, with a note.
+/// Of a Parquet file, only the columns `wanted` says yes to are read; one still being
+/// written (`.partial`) is refused.
+fn each_row(
+    path: &Path,
+    wanted: fn(&str) -> bool,
+    mut visit: impl FnMut(&Columns, &csv::StringRecord) -> Result<(), Failure>,
+) -> Result<(), Failure> {
+    let fail = |e: &dyn std::fmt::Display| Failure::setup(anyhow::anyhow!("{}: {e}", path.display()));
+    if path.to_string_lossy().ends_with(".partial") {
+        return Err(fail(
+            &"an unfinished Parquet file: the campaign writing it was stopped before it ended \
+                          (or is still flying); fly the missing runs again, or summarize its CSV",
+        ));
+    }
+    if starts_as_parquet(path).map_err(|e| fail(&e))? {
+        return each_parquet_row(path, wanted, visit);
+    }
+    let text = descent_scenario::read_input(path).map_err(|e| fail(&e))?;
+    let whole = whole_lines(&text);
+    if whole.len() < text.len() && whole.contains('\n') {
+        say(&format!("{}: its last line is incomplete (a row cut off mid-write): left out", path.display()));
+    }
+    let mut reader = csv::ReaderBuilder::new().has_headers(true).from_reader(whole.as_bytes());
+    let header = reader.headers().map_err(|e| fail(&e))?.clone();
+    let columns = Columns::of(&header).map_err(|e| fail(&e))?;
+    for (line, result) in reader.records().enumerate() {
+        let record = result.map_err(|e| fail(&e))?;
+        if record == header {
+            continue;
+        }
+        if record.len() != header.len() {
+            return Err(fail(&format!(
+                "row {} has {} cells, the header {}",
+                line + 2,
+                record.len(),
+                header.len()
+            )));
+        }
+        visit(&columns, &record)?;
+    }
+    Ok(())
+}
+
+/// Whether the file begins with Parquet's magic bytes (its name does not matter).
+fn starts_as_parquet(path: &Path) -> std::io::Result<bool> {
+    use std::io::Read as _;
+    if !std::fs::metadata(path)?.is_file() {
+        return Ok(false);
+    }
+    let mut magic = [0u8; 4];
+    let mut file = std::fs::File::open(path)?;
+    let mut read = 0;
+    while read < magic.len() {
+        match file.read(&mut magic[read..])? {
+            0 => break,
+            n => read += n,
         }
     }
-    campaign.ok_or_else(|| Failure::setup(anyhow::anyhow!("no runs in the CSVs given")))
+    Ok(read == magic.len() && &magic == b"PAR1")
+}
+
+#[cfg(feature = "parquet")]
+fn each_parquet_row(
+    path: &Path,
+    wanted: fn(&str) -> bool,
+    mut visit: impl FnMut(&Columns, &csv::StringRecord) -> Result<(), Failure>,
+) -> Result<(), Failure> {
+    let fail = |e: &dyn std::fmt::Display| Failure::setup(anyhow::anyhow!("{}: {e}", path.display()));
+    let mut rows = descent_record::parquet::ParquetRows::open(path, wanted)
+        .map_err(|e| Failure::setup(anyhow::Error::new(e)))?;
+    let columns = Columns::of(rows.header()).map_err(|e| fail(&e))?;
+    while let Some(record) = rows.next_row() {
+        visit(&columns, record.map_err(|e| fail(&e))?)?;
+    }
+    Ok(())
+}
+
+#[cfg(not(feature = "parquet"))]
+fn each_parquet_row(
+    path: &Path,
+    _wanted: fn(&str) -> bool,
+    _visit: impl FnMut(&Columns, &csv::StringRecord) -> Result<(), Failure>,
+) -> Result<(), Failure> {
+    Err(Failure::setup(anyhow::anyhow!(
+        "{}: a Parquet file, and this build has no Parquet support (feature `parquet`)",
+        path.display()
+    )))
+}
+
+/// Writes every column of every row of the files, the files in the order of their first
+/// run index (a shard's rows are in index order), as one Parquet file at `out`.
+#[cfg(feature = "parquet")]
+fn write_joined(
+    paths: &[PathBuf],
+    first_indices: &[u64],
+    out: &Path,
+    identity: &[String; CAMPAIGN_COLUMNS.len()],
+) -> Result<(), Failure> {
+    use descent_record::parquet::ParquetTable;
+    let mut order: Vec<usize> = (0..paths.len()).collect();
+    order.sort_by_key(|&at| first_indices[at]);
+    let mut joined: Option<(csv::StringRecord, ParquetTable)> = None;
+    for at in order {
+        let path = &paths[at];
+        each_row(
+            path,
+            |_| true,
+            |columns, record| {
+                let (header, table) = match &mut joined {
+                    Some(open) => open,
+                    None => {
+                        let kinds: Vec<(String, descent_record::ColumnKind)> = columns
+                            .header
+                            .iter()
+                            .map(|name| (name.to_string(), super::campaign::column_kind(name)))
+                            .collect();
+                        let table =
+                            ParquetTable::create(out, &kinds, &joined_metadata(identity)).map_err(|e| {
+                                Failure::setup(anyhow::anyhow!(
+                                    "cannot write Parquet to {}: {e}",
+                                    out.display()
+                                ))
+                            })?;
+                        joined.insert((columns.header.clone(), table))
+                    }
+                };
+                if &columns.header != header {
+                    return Err(Failure::setup(anyhow::anyhow!(
+                        "{}: its columns are not those of the files before it, so they cannot join in one table",
+                        path.display()
+                    )));
+                }
+                table.row(&record.iter().collect::<Vec<_>>());
+                Ok(())
+            },
+        )?;
+    }
+    match &mut joined {
+        Some((_, table)) => table.finish().map_err(|e| Failure::running(anyhow::Error::new(e))),
+        None => Ok(()),
+    }
+}
+
+#[cfg(not(feature = "parquet"))]
+fn write_joined(
+    _paths: &[PathBuf],
+    _first_indices: &[u64],
+    _out: &Path,
+    _identity: &[String; CAMPAIGN_COLUMNS.len()],
+) -> Result<(), Failure> {
+    Err(Failure::setup(anyhow::anyhow!("this build has no Parquet support (feature `parquet`)")))
+}
+
+/// The joined file's key-value metadata, from the campaign's identity cells (the scenario
+/// argument splits back into the scenario and its `--set`s).
+#[cfg(feature = "parquet")]
+fn joined_metadata(identity: &[String; CAMPAIGN_COLUMNS.len()]) -> Vec<(String, String)> {
+    let words = shlex::split(&identity[0]).unwrap_or_default();
+    let scenario = words.first().cloned().unwrap_or_default();
+    let overrides: Vec<&String> = words.iter().skip(1).filter(|w| *w != "--set").collect();
+    [
+        ("scenario", scenario),
+        ("overrides", serde_json::to_string(&overrides).unwrap_or_default()),
+        ("scenario_hash", identity[3].clone()),
+        ("seed", identity[1].clone()),
+        ("runs", identity[2].clone()),
+        ("shard", "all".to_string()),
+        ("descent_version", env!("CARGO_PKG_VERSION").to_string()),
+    ]
+    .into_iter()
+    .map(|(key, value)| (format!("descent.{key}"), value))
+    .collect()
 }
 
 /// The text up to and including its last newline (all of it when it ends with one).
@@ -137,8 +333,13 @@ fn whole_lines(text: &str) -> &str {
     if text.ends_with('\n') { text } else { text.rfind('\n').map_or(text, |end| &text[..=end]) }
 }
 
-/// Where each column of one file is.
-struct Columns(BTreeMap<String, usize>);
+/// Where each column of one file is, and the file's header.
+struct Columns {
+    at: BTreeMap<String, usize>,
+    /// Read only to join files into one table.
+    #[cfg_attr(not(feature = "parquet"), allow(dead_code))]
+    header: csv::StringRecord,
+}
 
 impl Columns {
     fn of(header: &csv::StringRecord) -> Result<Self, NotACampaignCsv> {
@@ -151,11 +352,11 @@ impl Columns {
                 )));
             }
         }
-        Ok(Self(positions))
+        Ok(Self { at: positions, header: header.clone() })
     }
 
     fn cell<'a>(&self, record: &'a csv::StringRecord, column: &str) -> &'a str {
-        self.0.get(column).and_then(|&at| record.get(at)).unwrap_or("")
+        self.at.get(column).and_then(|&at| record.get(at)).unwrap_or("")
     }
 }
 

@@ -5,14 +5,14 @@ use std::fmt::Write as _;
 
 use std::time::Instant;
 
-use anyhow::Context;
-
 use super::ordered;
+use super::tables::RowsOut;
 use crate::session::law::{LawOptions, WorkerLaws};
+use crate::session::options::TablePaths;
 use crate::session::options::{Range, SweepOptions};
 use crate::session::{Failure, Interrupt, Outcome, interrupt, print, say};
 use descent_core::sim::{EndReason, RunEnd, Summary};
-use descent_record::{CsvTable, shortest};
+use descent_record::{ColumnKind, shortest};
 use descent_scenario::{Override, Scenario};
 
 /// A grid point whose flight failed while running.
@@ -45,19 +45,14 @@ pub fn run(base: Scenario, options: &SweepOptions, law: &LawOptions) -> Result<O
     for at in 0..grid.points {
         grid.scenario(&base, &grid.values(at)).map_err(Failure::setup)?;
     }
-    let out = match &options.csv {
-        Some(path) => {
-            crate::session::outputs::refuse_overwriting(&base, &[], &[("--csv", path)])?;
-            Some(open_csv(path, ranges).map_err(Failure::setup)?)
-        }
-        None => None,
-    };
+    crate::session::outputs::refuse_overwriting(&base, &[], &options.tables.flagged())?;
+    let out = open_table(&options.tables, ranges).map_err(Failure::setup)?;
     interrupt::install();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(crate::session::options::worker_threads(jobs).map_err(Failure::setup)?)
         .build()
         .map_err(|e| Failure::setup(anyhow::anyhow!("cannot start the worker threads: {e}")))?;
-    let laws = WorkerLaws::new(&base, law, options.csv.clone(), pool.current_num_threads());
+    let laws = WorkerLaws::new(&base, law, options.tables.first(), pool.current_num_threads());
     let fly = |index: u64| {
         let values = grid.values(usize::try_from(index).ok()?);
         let flown = grid.scenario(&base, &values).map_err(|e| e.to_string()).and_then(|scenario| {
@@ -75,15 +70,15 @@ pub fn run(base: Scenario, options: &SweepOptions, law: &LawOptions) -> Result<O
         };
         Some(Point { values, outcome })
     };
-    let mut kept = Kept { csv: out, points: Vec::new(), flushed: Instant::now() };
+    let mut kept = Kept { table: out, points: Vec::new(), flushed: Instant::now() };
     ordered::fly_in_order(&pool, 0..grid.points as u64, fly, interrupt::requested, &mut kept);
-    let Kept { csv, points, .. } = kept;
-    // The table comes from the points as they were flown, even when the CSV could not be
+    let Kept { table: out, points, .. } = kept;
+    // The table comes from the points as they were flown, even when a file could not be
     // written (a full disk); the error follows it.
-    let csv_error = csv.and_then(|mut csv| csv.finish().err());
+    let out_error = out.and_then(|mut out| out.finish().err());
     print(&table(&base, ranges, &points))?;
-    if let Some(error) = csv_error {
-        return Err(Failure::running(anyhow::Error::new(error).context("writing the CSV")));
+    if let Some(error) = out_error {
+        return Err(Failure::running(error));
     }
     if interrupt::requested() {
         say(&format!("interrupted: {} of {} grid points flown", points.len(), grid.points));
@@ -147,20 +142,20 @@ impl<'a> Grid<'a> {
     }
 }
 
-/// The grid points as they come in order: the CSV, which grows as they do (flushed at least
-/// once a second), and the points for the table.
+/// The grid points as they come in order: the files, whose CSV grows as they do (flushed
+/// at least once a second), and the points for the table.
 struct Kept {
-    csv: Option<CsvTable>,
+    table: Option<RowsOut>,
     points: Vec<Point>,
     flushed: Instant,
 }
 
 impl Kept {
     fn flush_when_due(&mut self) {
-        if let Some(csv) = &mut self.csv
+        if let Some(table) = &mut self.table
             && self.flushed.elapsed() >= super::campaign::FLUSH_EVERY - ordered::IDLE_EVERY
         {
-            csv.flush();
+            table.flush();
             self.flushed = Instant::now();
         }
     }
@@ -168,8 +163,8 @@ impl Kept {
 
 impl ordered::Sink<Point> for Kept {
     fn deliver(&mut self, point: Point) {
-        if let Some(csv) = &mut self.csv {
-            write_row(csv, &point);
+        if let Some(table) = &mut self.table {
+            write_row(table, &point);
         }
         self.points.push(point);
         self.flush_when_due();
@@ -200,14 +195,21 @@ const COLUMNS: [&str; 9] = [
     "rhs_evaluations",
 ];
 
-fn open_csv(path: &std::path::Path, ranges: &[Range]) -> anyhow::Result<CsvTable> {
-    let mut header: Vec<String> = ranges.iter().map(|r| r.key.to_string()).collect();
-    header.extend(COLUMNS.iter().map(|s| s.to_string()));
-    header.push("error".into());
-    CsvTable::create(path, header).with_context(|| format!("cannot write CSV to {}", path.display()))
+/// The sweep's files (none when none is asked for): a column per swept key (numbers, or
+/// labels when a key takes words), then the outcomes.
+fn open_table(paths: &TablePaths, ranges: &[Range]) -> anyhow::Result<Option<RowsOut>> {
+    let numeric =
+        |r: &Range| r.values.iter().all(|v| matches!(v, toml::Value::Float(_) | toml::Value::Integer(_)));
+    let mut columns: Vec<(String, ColumnKind)> = ranges
+        .iter()
+        .map(|r| (r.key.to_string(), if numeric(r) { ColumnKind::Real } else { ColumnKind::Label }))
+        .collect();
+    columns.extend(COLUMNS.iter().map(|name| (name.to_string(), super::campaign::column_kind(name))));
+    columns.push(("error".into(), ColumnKind::Text));
+    RowsOut::create(paths, &columns, &[("descent.descent_version".into(), env!("CARGO_PKG_VERSION").into())])
 }
 
-fn write_row(out: &mut CsvTable, p: &Point) {
+fn write_row(out: &mut RowsOut, p: &Point) {
     let opt = |v: Option<f64>| v.map_or(String::new(), shortest);
     let mut fields: Vec<String> = p.values.iter().map(value_text).collect();
     match &p.outcome {

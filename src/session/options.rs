@@ -2,7 +2,7 @@
 //! command line (drivers never see clap types), and the option values that parse from
 //! text: campaign shards and sweep ranges.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use descent_scenario::{KeyPath, doc};
 
@@ -49,18 +49,45 @@ pub struct CampaignOptions {
     pub shard: Option<Shard>,
     /// Fly only these runs of the campaign (`--run-indices`).
     pub run_indices: Option<RunIndices>,
-    pub csv: Option<PathBuf>,
+    /// Where the rows go (`--csv`, `--parquet`).
+    pub tables: TablePaths,
     pub record_worst: usize,
     /// Exit 1 when the pass rate (%) is below this.
     pub min_pass_rate: Option<f64>,
     pub quiet: bool,
 }
 
+/// The files a table of rows is written to.
+#[derive(Clone, Debug, Default)]
+pub struct TablePaths {
+    pub csv: Option<PathBuf>,
+    pub parquet: Option<PathBuf>,
+}
+
+impl TablePaths {
+    pub fn is_empty(&self) -> bool {
+        self.csv.is_none() && self.parquet.is_none()
+    }
+
+    /// The first file asked for (the external law's log goes beside it).
+    pub fn first(&self) -> Option<PathBuf> {
+        self.csv.clone().or_else(|| self.parquet.clone())
+    }
+
+    /// The outputs with the flag that names each, for the checks made before a run.
+    pub fn flagged(&self) -> Vec<(&'static str, &Path)> {
+        let csv = self.csv.as_deref().map(|p| ("--csv", p));
+        let parquet = self.parquet.as_deref().map(|p| ("--parquet", p));
+        csv.into_iter().chain(parquet).collect()
+    }
+}
+
 /// What a sweep asks for.
 #[derive(Clone, Debug)]
 pub struct SweepOptions {
     pub ranges: Vec<Range>,
-    pub csv: Option<PathBuf>,
+    /// Where the points go (`--csv`, `--parquet`).
+    pub tables: TablePaths,
     pub jobs: Option<usize>,
 }
 

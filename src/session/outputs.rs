@@ -66,7 +66,7 @@ pub fn open(
 
 /// The same file, as far as the file system can tell (an output that does not exist yet is
 /// compared by its folder and name).
-fn same_file(a: &Path, b: &Path) -> bool {
+pub fn same_file(a: &Path, b: &Path) -> bool {
     let resolve = |p: &Path| -> Option<PathBuf> {
         if let Ok(full) = std::fs::canonicalize(p) {
             return Some(full);

@@ -17,6 +17,8 @@ pub mod fields;
 #[cfg(feature = "rerun")]
 pub mod layout;
 pub mod memory;
+#[cfg(feature = "parquet")]
+pub mod parquet;
 #[cfg(feature = "rerun")]
 pub mod rerun;
 #[cfg(feature = "rerun")]
@@ -38,7 +40,7 @@ pub use self::csv::CsvRecorder;
 #[cfg(feature = "rerun")]
 pub use ::rerun as rerun_sdk;
 pub use memory::MemoryRecorder;
-pub use table::CsvTable;
+pub use table::{ColumnKind, CsvTable};
 
 use descent_core::sim::{Observer, Summary};
 

@@ -6,6 +6,21 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
+/// The type a column holds, for outputs that keep types (Parquet). Every kind is nullable: an empty CSV cell is a null.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ColumnKind {
+    /// An unsigned integer (an index, a seed, a count).
+    Whole,
+    /// A float.
+    Real,
+    /// `true` or `false`.
+    Flag,
+    /// One of a few strings (an end reason, a fault): dictionary-encoded.
+    Label,
+    /// Free text (an error message).
+    Text,
+}
+
 /// A CSV file being written, row by row.
 pub struct CsvTable {
     out: csv::Writer<BufWriter<File>>,
