@@ -30,9 +30,12 @@ fi
 "$DESCENT" mc "$SCENARIO" --runs "$RUNS" --seed "$SEED" --shard auto \
     --jobs "${SLURM_CPUS_PER_TASK:-1}" --quiet --csv "$OUT/shard-${SLURM_ARRAY_TASK_ID}.csv"
 
-# The last task to start queues the summary after the whole array.
+# The task with the highest ID queues the summary after the whole array. It submits this
+# script without its `#SBATCH --array` line (read from stdin): sbatch would otherwise apply
+# that directive to the summary too and run it as an array of 8 summaries.
 if [ "${SLURM_ARRAY_TASK_ID}" = "${SLURM_ARRAY_TASK_MAX:-}" ]; then
-    sbatch --dependency="afterany:${SLURM_ARRAY_JOB_ID}" --job-name=descent-summary \
-        --output="$OUT/summary-%j.out" \
-        --export=ALL,SUMMARIZE_ONLY=1,OUT="$OUT",DESCENT="$DESCENT" "$0"
+    sed '/^#SBATCH --array/d' "$0" |
+        sbatch --dependency="afterany:${SLURM_ARRAY_JOB_ID}" --job-name=descent-summary \
+            --output="$OUT/summary-%j.out" \
+            --export=ALL,SUMMARIZE_ONLY=1,OUT="$OUT",DESCENT="$DESCENT"
 fi
