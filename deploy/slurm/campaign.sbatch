@@ -27,15 +27,18 @@ if [ -n "${SUMMARIZE_ONLY:-}" ]; then
     exit "${PIPESTATUS[0]}"
 fi
 
-"$DESCENT" mc "$SCENARIO" --runs "$RUNS" --seed "$SEED" --shard auto \
-    --jobs "${SLURM_CPUS_PER_TASK:-1}" --quiet --csv "$OUT/shard-${SLURM_ARRAY_TASK_ID}.csv"
-
-# The task with the highest ID queues the summary after the whole array. It submits this
-# script without its `#SBATCH --array` line (read from stdin): sbatch would otherwise apply
-# that directive to the summary too and run it as an array of 8 summaries.
+export OUT DESCENT
+# The task with the highest ID queues the summary after the whole array, before it flies its
+# own shard (so a shard that fails still gets its summary, which names the missing runs). It
+# submits this script without its `#SBATCH --array` line (read from stdin): sbatch would
+# otherwise apply that directive to the summary too and run it as an array of 8 summaries.
+# OUT and DESCENT reach it through the environment (ALL), whatever characters they hold.
 if [ "${SLURM_ARRAY_TASK_ID}" = "${SLURM_ARRAY_TASK_MAX:-}" ]; then
     sed '/^#SBATCH --array/d' "$0" |
         sbatch --dependency="afterany:${SLURM_ARRAY_JOB_ID}" --job-name=descent-summary \
             --output="$OUT/summary-%j.out" \
-            --export=ALL,SUMMARIZE_ONLY=1,OUT="$OUT",DESCENT="$DESCENT"
+            --export=ALL,SUMMARIZE_ONLY=1
 fi
+
+"$DESCENT" mc "$SCENARIO" --runs "$RUNS" --seed "$SEED" --shard auto \
+    --jobs "${SLURM_CPUS_PER_TASK:-1}" --quiet --csv "$OUT/shard-${SLURM_ARRAY_TASK_ID}.csv"
