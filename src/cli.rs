@@ -206,6 +206,10 @@ pub struct McArgs {
     /// Record the K worst runs as .rrd files in recordings/
     #[arg(long, value_name = "K", default_value_t = 0)]
     pub record_worst: usize,
+    /// Record the campaign's envelope as one .rrd: p5/p50/p95 of |alpha|(t) and omega_x(t)
+    /// over all runs, with the --record-worst runs overlaid
+    #[arg(long, value_name = "PATH")]
+    pub record_envelope: Option<PathBuf>,
     /// Exit 1 when the pass rate (in %) is below this
     #[arg(long, value_name = "PERCENT")]
     pub min_pass_rate: Option<f64>,
@@ -394,6 +398,7 @@ impl McArgs {
             run_indices: self.run_indices.clone(),
             tables: TablePaths { csv: args.csv.clone(), parquet: args.parquet.clone() },
             record_worst: args.record_worst,
+            record_envelope: args.record_envelope.clone(),
             min_pass_rate: args.min_pass_rate,
             quiet: args.quiet,
         }

@@ -495,3 +495,66 @@ fn a_rewind_that_cannot_rewrite_the_recording_fails_the_flight() {
     assert!(error.contains(&folder.display().to_string()) && error.contains("File exists"), "{error}");
     assert!(flight.sim().time_s() < 5.1, "stopped where the error was seen: {}", flight.sim().time_s());
 }
+
+/// `mc --record-envelope` writes the campaign's bands and its worst runs into one
+/// recording: p5 ≤ p50 ≤ p95 at every time, the median at the end within a histogram
+/// bucket (3.2 %) of the exact median of the runs' end values in the CSV, each worst run's
+/// |α| equal to its own recording's at the same times, and both views naming their lines.
+#[test]
+fn a_campaign_envelope_holds_the_bands_and_the_worst_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = assert_cmd::Command::cargo_bin("descent")
+        .unwrap()
+        .current_dir(dir.path())
+        .env_remove("RERUN")
+        .args(["mc", "bakry2022-dispersed", "--runs", "30", "--seed", "2", "--set", "end.max_time_s=40"])
+        .args(["--csv", "rows.csv", "--record-envelope", "env/envelope.rrd", "--record-worst", "2"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.contains("recorded the envelope of 30 runs to env/envelope.rrd"), "{stderr}");
+    let (rows, _) = read_scalars(&dir.path().join("env/envelope.rrd"));
+    let band = |leaf: &str, p: &str| rows[&format!("/envelope/{leaf}/p{p}")].clone();
+    for leaf in ["alpha_rad", "omega_x_rad_s"] {
+        let (p5, p50, p95) = (band(leaf, "5"), band(leaf, "50"), band(leaf, "95"));
+        assert!(p5.len() > 300 && p5.len() == p50.len() && p50.len() == p95.len(), "{leaf}: {}", p5.len());
+        for ((a, b), c) in p5.iter().zip(&p50).zip(&p95) {
+            assert!(a.0 == b.0 && b.0 == c.0 && a.1[0] <= b.1[0] && b.1[0] <= c.1[0], "{leaf} at {}", a.0);
+        }
+    }
+    // Every run ends at 40 s: the last band time holds the end values.
+    let text = std::fs::read_to_string(dir.path().join("rows.csv")).unwrap();
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let at = reader.headers().unwrap().iter().position(|h| h == "alpha_end_rad").unwrap();
+    let mut ends: Vec<f64> = reader.records().map(|r| r.unwrap()[at].parse::<f64>().unwrap().abs()).collect();
+    ends.sort_by(f64::total_cmp);
+    let (t_end, median) = band("alpha_rad", "50").last().map(|(t, v)| (*t, v[0])).unwrap();
+    assert_eq!(t_end, 40_000_000_000);
+    let exact = ends[14];
+    assert!((median / exact - 1.0).abs() < 0.033, "median {median} against {exact}");
+    // The worst runs, overlaid: each one's |α| is its own recording's at the same times.
+    let recorded: Vec<(u64, String)> = stderr
+        .lines()
+        .filter_map(|l| l.strip_prefix("descent: recorded run "))
+        .filter_map(|l| l.split_once(" to "))
+        .map(|(k, path)| (k.parse().unwrap(), path.to_string()))
+        .collect();
+    assert_eq!(recorded.len(), 2, "{stderr}");
+    for (index, path) in recorded {
+        let overlaid = &rows[&format!("/runs/{index}/alpha_rad")];
+        let (own, _) = read_scalars(&dir.path().join(path));
+        let own: BTreeMap<i64, f64> = own["/attitude/alpha_rad"].iter().map(|(t, v)| (*t, v[0])).collect();
+        assert!(overlaid.len() > 300);
+        for (t, v) in overlaid {
+            assert_eq!(v[0].to_bits(), own[t].abs().to_bits(), "run {index} at {t}");
+        }
+        assert!(rows.contains_key(&format!("/runs/{index}/omega_x_rad_s")));
+    }
+    let views = time_series_views(&blueprint_chunks(&dir.path().join("env/envelope.rrd")));
+    assert_eq!(views.len(), 2, "{views:?}");
+    let all: Vec<&String> = views.values().flatten().collect();
+    for entity in ["/envelope/alpha_rad/p50", "/envelope/omega_x_rad_s/p95", "/criteria/alpha_max_rad"] {
+        assert!(all.iter().any(|q| q.contains(entity)), "{entity} in {all:?}");
+    }
+}

@@ -13,6 +13,7 @@ use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::campaign_report::{self, CampaignId, InvalidDraw, Limits, RowOutcome, RunRow};
+use super::envelope::{self, Envelope, Grid, Trace, Tracer};
 use super::ordered;
 use super::tables::RowsOut;
 use crate::session::law::{LawHandle, LawOptions, WorkerLaws};
@@ -33,6 +34,8 @@ pub struct RunResult {
     /// None when the draw gave an invalid scenario (the error says why).
     pub summary: Option<Summary>,
     pub error: Option<String>,
+    /// |α| and ω_x on the envelope's grid, when the campaign records its envelope.
+    pub trace: Option<Trace>,
 }
 
 impl RunResult {
@@ -109,15 +112,21 @@ fn run_one(
     seed: u64,
     index: u64,
     laws: &WorkerLaws,
+    grid: Option<Grid>,
 ) -> RunResult {
+    let tracer = grid.map(Tracer::new);
     let flown = run_scenario(base, dispersions, seed, index).map_err(|e| e.to_string()).and_then(
         |(draw, scenario)| {
-            let finished = fly(scenario, Vec::new(), &Interrupt::signals(), laws.get()?)?;
-            Ok((draw, finished.summary))
+            let (recorders, trace) = match tracer {
+                Some((tracer, trace)) => (vec![Box::new(tracer) as Box<dyn Recorder>], Some(trace)),
+                None => (Vec::new(), None),
+            };
+            let finished = fly(scenario, recorders, &Interrupt::signals(), laws.get()?)?;
+            Ok((draw, finished.summary, trace.map(|t| envelope::take(&t))))
         },
     );
     match flown {
-        Ok((draw, summary)) => RunResult { draw, summary: Some(summary), error: None },
+        Ok((draw, summary, trace)) => RunResult { draw, summary: Some(summary), error: None, trace },
         Err(error) => {
             let draw = dispersions.draw(seed, index).unwrap_or(Draw {
                 run_index: index,
@@ -126,7 +135,7 @@ fn run_one(
                 values: Vec::new(),
                 failures: Vec::new(),
             });
-            RunResult { draw, summary: None, error: Some(error.to_string()) }
+            RunResult { draw, summary: None, error: Some(error.to_string()), trace: None }
         }
     }
 }
@@ -141,7 +150,14 @@ pub fn run(base: Scenario, campaign: &CampaignOptions, law: &LawOptions) -> Resu
         return Err(Failure::setup(anyhow::anyhow!("--runs must be at least 1")));
     }
     let indices = flown_indices(campaign).map_err(Failure::setup)?;
-    crate::session::outputs::refuse_overwriting(&base, &[], &campaign.tables.flagged())?;
+    let mut outputs = campaign.tables.flagged();
+    outputs.extend(campaign.record_envelope.as_deref().map(|p| ("--record-envelope", p)));
+    crate::session::outputs::refuse_overwriting(&base, &[], &outputs)?;
+    if cfg!(not(feature = "rerun")) && campaign.record_envelope.is_some() {
+        return Err(Failure::setup(anyhow::anyhow!(
+            "--record-envelope: this build has no Rerun support (feature `rerun`)"
+        )));
+    }
     let table = {
         let id = campaign_id(&base, &dispersions, campaign);
         let external = base.config.control.mode == descent_core::control::ControlMode::External;
@@ -158,19 +174,26 @@ pub fn run(base: Scenario, campaign: &CampaignOptions, law: &LawOptions) -> Resu
     let progress = progress_bar(indices.count(), campaign.quiet);
     let started = Instant::now();
     let laws = WorkerLaws::new(&base, law, campaign.tables.first(), pool.current_num_threads());
+    let grid = campaign.record_envelope.as_ref().map(|_| envelope_grid(&base));
     let fly = |k| {
-        let result = run_one(&base, &dispersions, campaign.seed, indices.nth(k), &laws);
+        let result = run_one(&base, &dispersions, campaign.seed, indices.nth(k), &laws, grid);
         let interrupted =
             result.summary.as_ref().is_some_and(|s| s.end_reason == RunEnd::Ended(EndReason::Interrupted));
         (!interrupted).then_some(result)
     };
-    let mut kept =
-        Kept { table, rows: Vec::new(), progress: &progress, laws: &laws, flushed: Instant::now() };
+    let mut kept = Kept {
+        table,
+        rows: Vec::new(),
+        envelope: grid.map(Envelope::new),
+        progress: &progress,
+        laws: &laws,
+        flushed: Instant::now(),
+    };
     ordered::fly_in_order(&pool, 0..indices.count(), fly, interrupt::requested, &mut kept);
     progress.finish_and_clear();
     let elapsed_s = started.elapsed().as_secs_f64();
     let interrupted = interrupt::requested();
-    let Kept { table, rows, .. } = kept;
+    let Kept { table, rows, envelope, .. } = kept;
     // The summary comes from the rows as they were flown: a table that could not be
     // written (a full disk) is reported after it, not instead of it.
     let table_error = table.and_then(|mut table| table.finish().err());
@@ -181,8 +204,16 @@ pub fn run(base: Scenario, campaign: &CampaignOptions, law: &LawOptions) -> Resu
     if let Some(error) = table_error {
         return Err(Failure::running(error));
     }
-    if campaign.record_worst > 0 && !interrupted {
-        record_worst(&base, &dispersions, campaign, &rows, &laws)?;
+    let worst = if campaign.record_worst > 0 && !interrupted {
+        record_worst(&base, &dispersions, campaign, &rows, &laws, grid)?
+    } else {
+        Vec::new()
+    };
+    if let (Some(path), Some(envelope)) = (&campaign.record_envelope, &envelope) {
+        write_envelope(path, &base, envelope, &worst)?;
+        if !campaign.quiet {
+            say(&format!("recorded the envelope of {} runs to {}", envelope.runs(), path.display()));
+        }
     }
     if interrupted {
         if !campaign.quiet {
@@ -206,6 +237,8 @@ pub fn run(base: Scenario, campaign: &CampaignOptions, law: &LawOptions) -> Resu
 struct Kept<'a> {
     table: Option<RunTable>,
     rows: Vec<RunRow>,
+    /// The bands so far, when the campaign records its envelope.
+    envelope: Option<Envelope>,
     progress: &'a ProgressBar,
     laws: &'a WorkerLaws<'a>,
     flushed: Instant,
@@ -226,8 +259,11 @@ impl Kept<'_> {
 }
 
 impl ordered::Sink<RunResult> for Kept<'_> {
-    fn deliver(&mut self, result: RunResult) {
+    fn deliver(&mut self, mut result: RunResult) {
         self.progress.inc(1);
+        if let (Some(envelope), Some(trace)) = (&mut self.envelope, result.trace.take()) {
+            envelope.add(&trace);
+        }
         if let Some(table) = &mut self.table {
             // The law's name and version are known once a worker has started it, which is
             // before its first run ends.
@@ -336,15 +372,18 @@ pub fn shell_word(word: &str) -> String {
     }
 }
 
-/// Re-flies the worst runs with a recording each (the results are bit-identical).
+/// Re-flies the worst runs with a recording each (the results are bit-identical), worst
+/// first, and gives back each one's trace on the envelope's grid (when there is one).
 fn record_worst(
     base: &Scenario,
     dispersions: &Dispersions,
     campaign: &CampaignOptions,
     rows: &[RunRow],
     laws: &WorkerLaws,
-) -> Result<(), Failure> {
+    grid: Option<Grid>,
+) -> Result<Vec<(u64, Trace)>, Failure> {
     let limits = campaign_id(base, dispersions, campaign).limits;
+    let mut traces = Vec::new();
     let mut worst: Vec<&RunRow> = rows.iter().filter(|r| r.outcome.is_ok()).collect();
     worst.sort_by(|a, b| b.badness(limits).total_cmp(&a.badness(limits)).then(a.run_index.cmp(&b.run_index)));
     for r in worst.into_iter().take(campaign.record_worst) {
@@ -353,16 +392,119 @@ fn record_worst(
         let name = format!("{}-run{}", base.config.name, r.run_index);
         let path = default_recording_path(&name, Path::new(RECORDINGS_FOLDER));
         let law = laws.get().map_err(|e| Failure::setup(anyhow::anyhow!(e)))?;
-        record_one(scenario, &path, law)?;
+        let tracer = grid.map(Tracer::new);
+        let (tracer, trace) = tracer.map_or((None, None), |(tracer, trace)| (Some(tracer), Some(trace)));
+        record_one(scenario, &path, law, tracer)?;
+        if let Some(trace) = trace {
+            traces.push((r.run_index, envelope::take(&trace)));
+        }
         if !campaign.quiet {
             say(&format!("recorded run {} to {}", r.run_index, path.display()));
         }
     }
-    Ok(())
+    Ok(traces)
+}
+
+/// The envelope's grid: the scenario's sample times, at most [`envelope::MAX_GRID_POINTS`]
+/// over its longest flight.
+fn envelope_grid(base: &Scenario) -> Grid {
+    Grid::new(base.config.sample_every_ns, base.config.end.max_time_ns)
 }
 
 #[cfg(feature = "rerun")]
-fn record_one(scenario: Scenario, path: &Path, law: Option<LawHandle>) -> Result<(), Failure> {
+fn write_envelope(
+    path: &Path,
+    base: &Scenario,
+    envelope: &Envelope,
+    worst: &[(u64, Trace)],
+) -> Result<(), Failure> {
+    use descent_record::envelope::EnvelopeRecording;
+    let (alpha_bands, omega_bands) = (envelope.alpha_bands(), envelope.omega_x_bands());
+    let times: Vec<Vec<i64>> = worst
+        .iter()
+        .map(|(_, t)| (0..t.alpha_rad.len()).map(|p| envelope.grid.time_ns(p)).collect())
+        .collect();
+    let mut alpha = band_lines(&alpha_bands, "alpha_rad", envelope.runs());
+    alpha.extend(run_lines(worst, &times, "alpha_rad", |t| &t.alpha_rad));
+    let mut omega_x = band_lines(&omega_bands, "omega_x_rad_s", envelope.runs());
+    omega_x.extend(run_lines(worst, &times, "omega_x_rad_s", |t| &t.omega_x_rad_s));
+    let recording = EnvelopeRecording {
+        name: format!("descent {} envelope", base.config.name),
+        alpha,
+        omega_x,
+        alpha_max_rad: base.config.criteria.alpha_max_rad,
+        omega_x_max_rad_s: base.config.criteria.omega_x_max_rad_s,
+    };
+    descent_record::envelope::write(path, &recording).map_err(|e| Failure::running(anyhow::Error::new(e)))
+}
+
+/// The bands as lines under `/envelope/<leaf>/p<percent>`, the median drawn heavier.
+#[cfg(feature = "rerun")]
+fn band_lines<'a>(
+    bands: &'a [envelope::Band],
+    leaf: &str,
+    runs: u64,
+) -> Vec<descent_record::envelope::Line<'a>> {
+    const EDGE: [u8; 4] = [120, 160, 230, 255];
+    const MEDIAN: [u8; 4] = [20, 70, 200, 255];
+    bands
+        .iter()
+        .map(|band| {
+            let median = band.percent == 50.0;
+            descent_record::envelope::Line {
+                path: format!("/envelope/{leaf}/p{}", band.percent),
+                name: format!("p{} of {runs} runs", band.percent),
+                times_ns: &band.times_ns,
+                values: &band.values,
+                color: if median { MEDIAN } else { EDGE },
+                width: if median { 2.0 } else { 1.0 },
+            }
+        })
+        .collect()
+}
+
+/// The worst runs' traces as lines under `/runs/<index>/<leaf>`.
+#[cfg(feature = "rerun")]
+fn run_lines<'a>(
+    worst: &'a [(u64, Trace)],
+    times: &'a [Vec<i64>],
+    leaf: &str,
+    values: fn(&Trace) -> &Vec<f64>,
+) -> Vec<descent_record::envelope::Line<'a>> {
+    const COLORS: [[u8; 4]; 4] =
+        [[240, 150, 30, 255], [40, 170, 90, 255], [170, 60, 200, 255], [120, 120, 120, 255]];
+    worst
+        .iter()
+        .zip(times)
+        .enumerate()
+        .map(|(at, ((index, trace), times_ns))| descent_record::envelope::Line {
+            path: format!("/runs/{index}/{leaf}"),
+            name: format!("run {index}"),
+            times_ns,
+            values: values(trace),
+            color: COLORS[at % COLORS.len()],
+            width: 1.0,
+        })
+        .collect()
+}
+
+#[cfg(not(feature = "rerun"))]
+fn write_envelope(
+    _path: &Path,
+    _base: &Scenario,
+    _envelope: &Envelope,
+    _worst: &[(u64, Trace)],
+) -> Result<(), Failure> {
+    Err(Failure::setup(anyhow::anyhow!("this build has no Rerun support (feature `rerun`)")))
+}
+
+#[cfg(feature = "rerun")]
+fn record_one(
+    scenario: Scenario,
+    path: &Path,
+    law: Option<LawHandle>,
+    tracer: Option<Tracer>,
+) -> Result<(), Failure> {
     use descent_record::rerun::{RerunRecorder, RerunTarget};
     let target = RerunTarget {
         path: Some(path.to_path_buf()),
@@ -371,13 +513,20 @@ fn record_one(scenario: Scenario, path: &Path, law: Option<LawHandle>) -> Result
         rewindable: false,
     };
     let recorder = RerunRecorder::start(&scenario, &target).map_err(Failure::setup)?;
-    let finished = fly(scenario, vec![Box::new(recorder)], &Interrupt::never(), law)
+    let mut recorders: Vec<Box<dyn Recorder>> = vec![Box::new(recorder)];
+    recorders.extend(tracer.map(|t| Box::new(t) as Box<dyn Recorder>));
+    let finished = fly(scenario, recorders, &Interrupt::never(), law)
         .map_err(|e| Failure::running(anyhow::anyhow!(e)))?;
     finished.output_error.map_or(Ok(()), |e| Err(Failure::running(anyhow::Error::new(e))))
 }
 
 #[cfg(not(feature = "rerun"))]
-fn record_one(_scenario: Scenario, _path: &Path, _law: Option<LawHandle>) -> Result<(), Failure> {
+fn record_one(
+    _scenario: Scenario,
+    _path: &Path,
+    _law: Option<LawHandle>,
+    _tracer: Option<Tracer>,
+) -> Result<(), Failure> {
     Err(Failure::setup(anyhow::anyhow!("this build has no Rerun support (feature `rerun`)")))
 }
 

@@ -8,6 +8,7 @@ pub mod campaign_report;
 pub mod check;
 pub mod compare;
 pub mod compare_models;
+pub mod envelope;
 pub mod headless;
 pub mod law_check;
 pub mod ordered;

@@ -52,6 +52,8 @@ pub struct CampaignOptions {
     /// Where the rows go (`--csv`, `--parquet`).
     pub tables: TablePaths,
     pub record_worst: usize,
+    /// Record the campaign's envelope (percentile bands, the worst runs overlaid) here.
+    pub record_envelope: Option<PathBuf>,
     /// Exit 1 when the pass rate (%) is below this.
     pub min_pass_rate: Option<f64>,
     pub quiet: bool,

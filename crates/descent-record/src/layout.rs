@@ -185,7 +185,7 @@ fn rewinds(views: &mut Views, branches: &[usize]) -> Vec<ContainerLike> {
 /// Makes a time series view show the whole flight on both timelines: its time axis spans
 /// the recording from start to end, and it queries all the data. (Without this the viewer
 /// shows the cursor ± 30 s for any flight over a minute, and α's convergence is off screen.)
-fn show_whole_flight(properties: &mut ViewProperties, view: &EntityPath) {
+pub(crate) fn show_whole_flight(properties: &mut ViewProperties, view: &EntityPath) {
     let everything = rerun::datatypes::TimeRange::EVERYTHING;
     properties.add(view, &TimeAxis::new().with_view_range(everything));
     let ranges = [TIMELINE, STEP_TIMELINE].map(|timeline| {

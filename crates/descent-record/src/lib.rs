@@ -13,6 +13,8 @@ pub mod columns;
 pub mod csv;
 #[cfg(feature = "rerun")]
 pub mod entities;
+#[cfg(feature = "rerun")]
+pub mod envelope;
 pub mod fields;
 #[cfg(feature = "rerun")]
 pub mod layout;

@@ -33,6 +33,11 @@ pub enum ScenarioError {
     Syntax { origin: String, line: usize, column: usize, message: String },
     #[error("{}", format_problems(origin, problems))]
     Invalid { origin: String, problems: Vec<Problem> },
+    #[error(
+        "{origin}: opens {tables} TOML tables ([[events]], sections, inline tables); a scenario may \
+         open at most {limit}"
+    )]
+    TooManyTables { origin: String, tables: usize, limit: usize },
 }
 
 fn format_problems(origin: &str, problems: &[Problem]) -> String {

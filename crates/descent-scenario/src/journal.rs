@@ -319,6 +319,12 @@ impl Journal {
     }
 
     pub fn from_toml(text: &str) -> Result<Self, JournalError> {
+        let (tables, limit) = (crate::load::tables_at_most(text), crate::load::JOURNAL_TABLE_LIMIT);
+        if tables > limit {
+            return Err(JournalError::Format(format!(
+                "opens {tables} TOML tables ([[command]], [[law]], [[rewind]]…); a journal may open at most {limit}"
+            )));
+        }
         let journal: Journal =
             toml::from_str(text).map_err(|e| JournalError::Format(e.message().to_string()))?;
         if journal.version != JOURNAL_VERSION {
@@ -454,6 +460,20 @@ mod tests {
         let commands = back.parsed_commands().unwrap();
         assert_eq!(commands.len(), 5);
         assert!(commands.iter().zip(sim.journal()).all(|((t, c), e)| *t == e.t_ns && *c == e.command));
+    }
+
+    #[test]
+    fn a_journal_with_more_tables_than_the_limit_is_refused_before_it_is_parsed() {
+        let mut journal = Journal::new(&scenario(), String::new());
+        journal.commands.push(JournalLine { t_ns: 1, action: JournalCommand::Mark { note: "m".into() } });
+        let text = journal.to_toml().unwrap();
+        let command = "[[command]]\nt_ns = 1\naction = \"mark\"\nnote = \"m\"\n";
+        let parsed = Journal::from_toml(&(text.clone() + &command.repeat(1000))).unwrap();
+        assert_eq!(parsed.commands.len(), 1001, "the appended commands are journal commands");
+        let over = crate::load::JOURNAL_TABLE_LIMIT + 1 - crate::load::tables_at_most(&text);
+        // A valid journal, refused only for its size.
+        let error = Journal::from_toml(&(text + &command.repeat(over))).unwrap_err().to_string();
+        assert!(error.contains("a journal may open at most 100000"), "{error}");
     }
 
     #[test]

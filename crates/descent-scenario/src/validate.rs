@@ -75,6 +75,10 @@ pub(super) fn build(
     tables: TableSource<'_>,
     check_events: bool,
 ) -> Result<Scenario, ScenarioError> {
+    let (opened, limit) = (crate::load::tables_at_most(&source.text), crate::load::SCENARIO_TABLE_LIMIT);
+    if opened > limit {
+        return Err(ScenarioError::TooManyTables { origin: source.label(), tables: opened, limit });
+    }
     let doc: toml::Table = toml::from_str(&source.text).map_err(|e| {
         let (line, column) = doc::line_column(&source.text, e.span().map_or(0, |s| s.start));
         ScenarioError::Syntax {
