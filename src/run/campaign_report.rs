@@ -142,11 +142,21 @@ pub fn header(id: &CampaignId, runs: usize, shard: &str) -> String {
     )
 }
 
-/// The worst runs first (ties by run index).
+/// The runs the summary lists as the worst.
+const WORST_LISTED: usize = 5;
+
+/// The [`WORST_LISTED`] worst runs, worst first (ties by run index). Each run's badness is
+/// computed once, and only the listed ones are sorted: a million rows take no full sort.
 fn worst_first(rows: &[RunRow], limits: Limits) -> Vec<&RunRow> {
-    let mut worst: Vec<&RunRow> = rows.iter().collect();
-    worst.sort_by(|a, b| b.badness(limits).total_cmp(&a.badness(limits)).then(a.run_index.cmp(&b.run_index)));
-    worst
+    let order =
+        |a: &(f64, &RunRow), b: &(f64, &RunRow)| b.0.total_cmp(&a.0).then(a.1.run_index.cmp(&b.1.run_index));
+    let mut ranked: Vec<(f64, &RunRow)> = rows.iter().map(|r| (r.badness(limits), r)).collect();
+    if ranked.len() > WORST_LISTED {
+        ranked.select_nth_unstable_by(WORST_LISTED, order);
+        ranked.truncate(WORST_LISTED);
+    }
+    ranked.sort_by(order);
+    ranked.into_iter().map(|(_, r)| r).collect()
 }
 
 /// The quantities the percentile table lists, and how each is read from an outcome.
@@ -164,7 +174,8 @@ const COLUMNS: [(&str, Pick); 6] = [
 
 fn sorted_values(rows: &[RunRow], pick: Pick) -> Vec<f64> {
     let mut values: Vec<f64> = rows.iter().filter_map(|r| r.outcome.as_ref().ok().and_then(pick)).collect();
-    values.sort_by(f64::total_cmp);
+    // Unstable is enough: values that compare equal under total_cmp are the same bits.
+    values.sort_unstable_by(f64::total_cmp);
     values
 }
 
@@ -215,7 +226,7 @@ pub fn body(id: &CampaignId, rows: &[RunRow]) -> String {
     }
     let worst = worst_first(rows, id.limits);
     let _ = writeln!(out, "  worst runs (largest of |alpha|/alpha_max, |omega_x|/omega_max at the end):");
-    for r in worst.iter().take(5) {
+    for r in &worst {
         let what = match &r.outcome {
             Ok(o) => format!(
                 "{} at {:.1} s, |alpha| {:.4}, |omega_x| {:.4}, {}",
@@ -266,7 +277,6 @@ pub fn json(id: &CampaignId, rows: &[RunRow], missing: &[(u64, u64)]) -> serde_j
         .collect();
     let worst: Vec<serde_json::Value> = worst_first(rows, id.limits)
         .into_iter()
-        .take(5)
         .map(|r| {
             let failures: Vec<serde_json::Value> = r
                 .failures
@@ -299,4 +309,35 @@ pub fn json(id: &CampaignId, rows: &[RunRow], missing: &[(u64, u64)]) -> serde_j
         "percentiles": percentiles,
         "worst_runs": worst,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(run_index: u64, alpha_end_rad: f64) -> RunRow {
+        let outcome = RowOutcome {
+            end_reason: RunEnd::PARACHUTE,
+            criteria_met: alpha_end_rad < 0.1,
+            end_time_s: 150.0,
+            alpha_end_rad,
+            omega_x_end_rad_s: 0.0,
+            alpha_settle_s: None,
+            omega_x_settle_s: None,
+            alpha_first_below_s: None,
+            propellant_kg: 0.1,
+        };
+        RunRow { run_index, run_seed: 0, failures: Vec::new(), outcome: Ok(outcome) }
+    }
+
+    #[test]
+    fn the_worst_runs_are_the_five_largest_with_ties_by_run_index() {
+        let limits = Limits { alpha_max_rad: 0.1, omega_x_max_rad_s: 0.1 };
+        // Indices 0..40 with three levels of badness; the ties must come out by index.
+        let rows: Vec<RunRow> = (0..40).rev().map(|i| run(i, [0.05, 0.3, 0.2][(i % 3) as usize])).collect();
+        let worst: Vec<u64> = worst_first(&rows, limits).iter().map(|r| r.run_index).collect();
+        assert_eq!(worst, [1, 4, 7, 10, 13]);
+        let few: Vec<u64> = worst_first(&rows[..3], limits).iter().map(|r| r.run_index).collect();
+        assert_eq!(few, [37, 38, 39], "fewer rows than listed: all, worst first");
+    }
 }

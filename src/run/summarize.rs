@@ -113,13 +113,18 @@ fn read_all(paths: &[PathBuf]) -> Result<(Campaign, Vec<u64>), Failure> {
         let fail = |e: &dyn std::fmt::Display| Failure::setup(anyhow::anyhow!("{}: {e}", path.display()));
         let mut first = None;
         each_row(path, summary_column, |columns, record| {
-            let identity = CAMPAIGN_COLUMNS.map(|c| columns.cell(record, c).to_string());
             let row = row_of(columns, record).map_err(|e| fail(&e))?;
             first = first.or(Some(row.run_index));
+            // The identity's cells are copied once; every other row is compared in place.
+            let same = |known: &[String; CAMPAIGN_COLUMNS.len()]| columns.identity(record).eq(known.iter());
+            let identity = || {
+                let mut cells = columns.identity(record).map(str::to_string);
+                std::array::from_fn(|_| cells.next().unwrap_or_default())
+            };
             match &mut campaign {
-                None => campaign = Some(Campaign { identity, rows: vec![row] }),
-                Some(campaign) if campaign.identity == identity => campaign.rows.push(row),
-                Some(campaign) => return Err(different_campaigns(&campaign.identity, &identity)),
+                None => campaign = Some(Campaign { identity: identity(), rows: vec![row] }),
+                Some(campaign) if same(&campaign.identity) => campaign.rows.push(row),
+                Some(campaign) => return Err(different_campaigns(&campaign.identity, &identity())),
             }
             Ok(())
         })?;
@@ -131,20 +136,6 @@ fn read_all(paths: &[PathBuf]) -> Result<(Campaign, Vec<u64>), Failure> {
 
 /// Whether the summary reads a column (a Parquet file's other columns are not decoded).
 fn summary_column(name: &str) -> bool {
-    const READ: [&str; 12] = [
-        "run_index",
-        "run_seed",
-        "end_reason",
-        "criteria_met",
-        "end_time_s",
-        "alpha_end_rad",
-        "omega_x_end_rad_s",
-        "alpha_settle_s",
-        "omega_x_settle_s",
-        "alpha_first_below_s",
-        "propellant_kg",
-        "error",
-    ];
     READ.contains(&name)
         || CAMPAIGN_COLUMNS.contains(&name)
         || name.ends_with("_failure")
@@ -333,9 +324,41 @@ fn whole_lines(text: &str) -> &str {
     if text.ends_with('\n') { text } else { text.rfind('\n').map_or(text, |end| &text[..=end]) }
 }
 
-/// Where each column of one file is, and the file's header.
+/// The columns the summary reads of a row, in the order of [`Columns::read`].
+const READ: [&str; 12] = [
+    "run_index",
+    "run_seed",
+    "end_reason",
+    "criteria_met",
+    "end_time_s",
+    "alpha_end_rad",
+    "omega_x_end_rad_s",
+    "alpha_settle_s",
+    "omega_x_settle_s",
+    "alpha_first_below_s",
+    "propellant_kg",
+    "error",
+];
+const RUN_INDEX: usize = 0;
+const RUN_SEED: usize = 1;
+const END_REASON: usize = 2;
+const CRITERIA_MET: usize = 3;
+const END_TIME: usize = 4;
+const ALPHA_END: usize = 5;
+const OMEGA_X_END: usize = 6;
+const ALPHA_SETTLE: usize = 7;
+const OMEGA_X_SETTLE: usize = 8;
+const ALPHA_FIRST_BELOW: usize = 9;
+const PROPELLANT: usize = 10;
+const ERROR: usize = 11;
+
+/// Where the columns the summary reads are in one file (found once per file: a row's cells
+/// are then read by position), and the file's header.
 struct Columns {
-    at: BTreeMap<String, usize>,
+    read: [Option<usize>; READ.len()],
+    identity: [Option<usize>; CAMPAIGN_COLUMNS.len()],
+    /// Each jet's failure columns (`<jet>_failure`, `<jet>_failure_at_s`).
+    failures: [[Option<usize>; 2]; 4],
     /// Read only to join files into one table.
     #[cfg_attr(not(feature = "parquet"), allow(dead_code))]
     header: csv::StringRecord,
@@ -343,8 +366,8 @@ struct Columns {
 
 impl Columns {
     fn of(header: &csv::StringRecord) -> Result<Self, NotACampaignCsv> {
-        let positions: BTreeMap<String, usize> =
-            header.iter().enumerate().map(|(at, name)| (name.to_string(), at)).collect();
+        let positions: BTreeMap<&str, usize> =
+            header.iter().enumerate().map(|(at, name)| (name, at)).collect();
         for column in ["run_index", "run_seed", "end_reason"].iter().chain(CAMPAIGN_COLUMNS.iter()) {
             if !positions.contains_key(*column) {
                 return Err(NotACampaignCsv(format!(
@@ -352,11 +375,29 @@ impl Columns {
                 )));
             }
         }
-        Ok(Self { at: positions, header: header.clone() })
+        let at = |name: &str| positions.get(name).copied();
+        Ok(Self {
+            read: READ.map(at),
+            identity: CAMPAIGN_COLUMNS.map(at),
+            failures: JetId::ALL
+                .map(|jet| [at(&format!("{jet}_failure")), at(&format!("{jet}_failure_at_s"))]),
+            header: header.clone(),
+        })
     }
 
-    fn cell<'a>(&self, record: &'a csv::StringRecord, column: &str) -> &'a str {
-        self.at.get(column).and_then(|&at| record.get(at)).unwrap_or("")
+    /// The cell at `at` of the record (empty where the file has no such column).
+    fn get(record: &csv::StringRecord, at: Option<usize>) -> &str {
+        at.and_then(|at| record.get(at)).unwrap_or("")
+    }
+
+    /// The cell of one of the [`READ`] columns.
+    fn cell<'a>(&self, record: &'a csv::StringRecord, column: usize) -> &'a str {
+        Self::get(record, self.read[column])
+    }
+
+    /// The cells of the campaign's identity columns.
+    fn identity<'a>(&self, record: &'a csv::StringRecord) -> impl Iterator<Item = &'a str> {
+        self.identity.map(|at| Self::get(record, at)).into_iter()
     }
 }
 
@@ -411,41 +452,41 @@ fn number(text: &str) -> Result<f64, NotANumber> {
 
 /// A CSV row as the campaign's summary keeps a run.
 fn row_of(columns: &Columns, record: &csv::StringRecord) -> Result<RunRow, anyhow::Error> {
-    let cell = |column: &str| columns.cell(record, column);
-    let index_text = cell("run_index");
-    let whole = |column: &str| cell(column).parse::<u64>();
+    let cell = |column: usize| columns.cell(record, column);
+    let index_text = cell(RUN_INDEX);
+    let whole = |column: usize| cell(column).parse::<u64>();
     let run_index =
-        whole("run_index").map_err(|_| anyhow::anyhow!("run_index `{index_text}` is not a whole number"))?;
+        whole(RUN_INDEX).map_err(|_| anyhow::anyhow!("run_index `{index_text}` is not a whole number"))?;
     let bad = |e: NotANumber| anyhow::anyhow!("run {run_index}: {e}");
     let run_seed =
-        whole("run_seed").map_err(|_| anyhow::anyhow!("run {run_index}: run_seed is not a whole number"))?;
+        whole(RUN_SEED).map_err(|_| anyhow::anyhow!("run {run_index}: run_seed is not a whole number"))?;
     let mut failures = Vec::new();
-    for jet in JetId::ALL {
-        let fault = match cell(&format!("{jet}_failure")) {
+    for (jet, [fault_column, at_column]) in JetId::ALL.into_iter().zip(columns.failures) {
+        let fault = match Columns::get(record, fault_column) {
             "fail_off" => JetFault::FailedOff,
             "stuck_on" => JetFault::StuckOn,
             _ => continue,
         };
-        let at_s = finite(cell(&format!("{jet}_failure_at_s"))).map_err(bad)?;
+        let at_s = finite(Columns::get(record, at_column)).map_err(bad)?;
         failures.push((jet, fault, at_s));
     }
-    let reason = cell("end_reason");
+    let reason = cell(END_REASON);
     let outcome = match RunEnd::from_name(reason) {
-        None if reason == "invalid_draw" => Err(InvalidDraw(cell("error").to_string())),
+        None if reason == "invalid_draw" => Err(InvalidDraw(cell(ERROR).to_string())),
         Some(end_reason) if CAMPAIGN_ENDS.contains(&end_reason) => {
             // A failed flight may end on values that are not numbers; any other ends on
             // finite ones.
             let state = if matches!(end_reason, RunEnd::Failed | RunEnd::LawFault) { number } else { finite };
             Ok(RowOutcome {
                 end_reason,
-                criteria_met: cell("criteria_met") == "true",
-                end_time_s: finite(cell("end_time_s")).map_err(bad)?,
-                alpha_end_rad: state(cell("alpha_end_rad")).map_err(bad)?,
-                omega_x_end_rad_s: state(cell("omega_x_end_rad_s")).map_err(bad)?,
-                alpha_settle_s: optional(cell("alpha_settle_s")).map_err(bad)?,
-                omega_x_settle_s: optional(cell("omega_x_settle_s")).map_err(bad)?,
-                alpha_first_below_s: optional(cell("alpha_first_below_s")).map_err(bad)?,
-                propellant_kg: finite(cell("propellant_kg")).map_err(bad)?,
+                criteria_met: cell(CRITERIA_MET) == "true",
+                end_time_s: finite(cell(END_TIME)).map_err(bad)?,
+                alpha_end_rad: state(cell(ALPHA_END)).map_err(bad)?,
+                omega_x_end_rad_s: state(cell(OMEGA_X_END)).map_err(bad)?,
+                alpha_settle_s: optional(cell(ALPHA_SETTLE)).map_err(bad)?,
+                omega_x_settle_s: optional(cell(OMEGA_X_SETTLE)).map_err(bad)?,
+                alpha_first_below_s: optional(cell(ALPHA_FIRST_BELOW)).map_err(bad)?,
+                propellant_kg: finite(cell(PROPELLANT)).map_err(bad)?,
             })
         }
         _ => {

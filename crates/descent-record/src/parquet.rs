@@ -369,7 +369,17 @@ impl TextColumn {
         }
         match self {
             Self::Whole(a) => record.push_field(&a.value(row).to_string()),
-            Self::Real(a) => record.push_field(&shortest(a.value(row))),
+            Self::Real(a) => {
+                let value = a.value(row);
+                if value.is_finite() {
+                    // As `shortest` writes it, without a String per cell.
+                    let mut buffer = ryu::Buffer::new();
+                    let text = buffer.format_finite(value);
+                    record.push_field(text.strip_suffix(".0").unwrap_or(text));
+                } else {
+                    record.push_field(&shortest(value));
+                }
+            }
             Self::Flag(a) => record.push_field(if a.value(row) { "true" } else { "false" }),
             Self::Label(a, values) => {
                 let key = a.keys().value(row);
