@@ -333,6 +333,33 @@ fn parquet_reads_in_pyarrow_as_the_csv_of_the_same_campaign() {
         assert!(out.status.success(), "{file}: {report}{}", String::from_utf8_lossy(&out.stderr));
         assert!(report.contains("ok: 40 rows"), "{report}");
     }
+    // Files the dataframe libraries write back (their compressions, int64 and large_string
+    // columns) summarize as descent's own.
+    let rewrite = r#"
+import sys, pyarrow as pa, pyarrow.compute as pc, pyarrow.parquet as pq
+t = pq.read_table(sys.argv[1])
+pq.write_table(t, "snappy.parquet")
+pq.write_table(t, "zstd.parquet", compression="zstd")
+t = t.set_column(0, "run_index", pc.cast(t["run_index"], pa.int64()))
+at = t.schema.get_field_index("error")
+t = t.set_column(at, "error", pc.cast(t["error"], pa.large_string()))
+pq.write_table(t, "retyped.parquet", compression="none")
+"#;
+    let out =
+        Command::new(&python).args(["-c", rewrite, "all.parquet"]).current_dir(dir.path()).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let summary = |file: &str| {
+        let out = Command::new(env!("CARGO_BIN_EXE_descent"))
+            .args(["summarize", file])
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{file}: {}", String::from_utf8_lossy(&out.stderr));
+        out.stdout
+    };
+    for file in ["snappy.parquet", "zstd.parquet", "retyped.parquet"] {
+        assert_eq!(summary(file), summary("all.parquet"), "{file}");
+    }
     // The check can fail: one cell changed in the CSV.
     let text = std::fs::read_to_string(dir.path().join("all.csv")).unwrap();
     let changed = text.replacen(",time_limit,", ",parachute,", 1);

@@ -558,3 +558,19 @@ fn a_campaign_envelope_holds_the_bands_and_the_worst_runs() {
         assert!(all.iter().any(|q| q.contains(entity)), "{entity} in {all:?}");
     }
 }
+
+/// An envelope path that cannot be written is refused before any run flies (exit 2).
+#[test]
+fn an_unwritable_envelope_path_is_refused_before_the_campaign() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("a-folder")).unwrap();
+    let out = assert_cmd::Command::cargo_bin("descent")
+        .unwrap()
+        .current_dir(dir.path())
+        .args(["mc", "bakry2022-dispersed", "--runs", "100000", "--record-envelope", "a-folder"])
+        .timeout(std::time::Duration::from_secs(20))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot write the envelope to a-folder"));
+}

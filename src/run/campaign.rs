@@ -153,10 +153,16 @@ pub fn run(base: Scenario, campaign: &CampaignOptions, law: &LawOptions) -> Resu
     let mut outputs = campaign.tables.flagged();
     outputs.extend(campaign.record_envelope.as_deref().map(|p| ("--record-envelope", p)));
     crate::session::outputs::refuse_overwriting(&base, &[], &outputs)?;
-    if cfg!(not(feature = "rerun")) && campaign.record_envelope.is_some() {
-        return Err(Failure::setup(anyhow::anyhow!(
-            "--record-envelope: this build has no Rerun support (feature `rerun`)"
-        )));
+    if let Some(path) = &campaign.record_envelope {
+        if cfg!(not(feature = "rerun")) {
+            return Err(Failure::setup(anyhow::anyhow!(
+                "--record-envelope: this build has no Rerun support (feature `rerun`)"
+            )));
+        }
+        // The envelope is written at the end: a path that cannot be is refused before.
+        crate::session::outputs::probe_writable(path)
+            .with_context(|| format!("cannot write the envelope to {}", path.display()))
+            .map_err(Failure::setup)?;
     }
     let table = {
         let id = campaign_id(&base, &dispersions, campaign);

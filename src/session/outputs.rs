@@ -116,7 +116,7 @@ pub fn refuse_overwriting(
 
 /// Checks that `path` can be written without truncating anything: its folder can be
 /// created, and an existing file opens for writing.
-fn probe_writable(path: &Path) -> anyhow::Result<()> {
+pub fn probe_writable(path: &Path) -> anyhow::Result<()> {
     if path.is_dir() {
         anyhow::bail!("is a folder");
     }

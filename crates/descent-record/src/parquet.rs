@@ -12,7 +12,8 @@ use arrow_array::builder::{
 };
 use arrow_array::types::Int32Type;
 use arrow_array::{
-    Array, ArrayRef, BooleanArray, DictionaryArray, Float64Array, RecordBatch, StringArray, UInt64Array,
+    Array, ArrayRef, BooleanArray, DictionaryArray, Float64Array, Int64Array, LargeStringArray, RecordBatch,
+    StringArray, UInt64Array,
 };
 use arrow_schema::{DataType, Field, Schema, SchemaRef};
 use parquet::arrow::ArrowWriter;
@@ -269,7 +270,7 @@ impl ParquetRows {
             schema.fields().iter().enumerate().filter(|(_, f)| wanted(f.name())).map(|(at, _)| at).collect();
         for &at in &chosen {
             let field = schema.field(at);
-            if TextColumn::supports(field.data_type()).is_none() {
+            if !TextColumn::supports(field.data_type()) {
                 return Err(fail(&format!(
                     "column {} is of type {}, which no descent table has",
                     field.name(),
@@ -320,18 +321,25 @@ impl ParquetRows {
 /// A decoded column, read cell by cell as text.
 enum TextColumn {
     Whole(UInt64Array),
+    /// Whole numbers as pandas and polars write them (int64).
+    Signed(Int64Array),
     Real(Float64Array),
     Flag(BooleanArray),
     Label(DictionaryArray<Int32Type>, StringArray),
     Text(StringArray),
+    /// Text as polars writes it (large_string).
+    LargeText(LargeStringArray),
 }
 
 impl TextColumn {
-    /// Which kind a column of this type is read as, if descent writes such columns.
-    fn supports(data_type: &DataType) -> Option<ColumnKind> {
-        [ColumnKind::Whole, ColumnKind::Real, ColumnKind::Flag, ColumnKind::Label, ColumnKind::Text]
-            .into_iter()
-            .find(|kind| &self::data_type(*kind) == data_type)
+    /// Whether a column of this type can be read: the types descent writes, and the int64
+    /// and large_string that dataframe libraries write for the same columns.
+    fn supports(data_type: &DataType) -> bool {
+        let ours =
+            [ColumnKind::Whole, ColumnKind::Real, ColumnKind::Flag, ColumnKind::Label, ColumnKind::Text]
+                .into_iter()
+                .any(|kind| &self::data_type(kind) == data_type);
+        ours || matches!(data_type, DataType::Int64 | DataType::LargeUtf8)
     }
 
     /// The column of a batch (its type was checked when the file was opened).
@@ -339,6 +347,10 @@ impl TextColumn {
         let any = array.as_any();
         if let Some(a) = any.downcast_ref::<UInt64Array>() {
             Self::Whole(a.clone())
+        } else if let Some(a) = any.downcast_ref::<Int64Array>() {
+            Self::Signed(a.clone())
+        } else if let Some(a) = any.downcast_ref::<LargeStringArray>() {
+            Self::LargeText(a.clone())
         } else if let Some(a) = any.downcast_ref::<Float64Array>() {
             Self::Real(a.clone())
         } else if let Some(a) = any.downcast_ref::<BooleanArray>() {
@@ -358,6 +370,8 @@ impl TextColumn {
     fn push_cell(&self, row: usize, record: &mut csv::StringRecord) {
         let null = match self {
             Self::Whole(a) => a.is_null(row),
+            Self::Signed(a) => a.is_null(row),
+            Self::LargeText(a) => a.is_null(row),
             Self::Real(a) => a.is_null(row),
             Self::Flag(a) => a.is_null(row),
             Self::Label(a, _) => a.is_null(row),
@@ -369,6 +383,8 @@ impl TextColumn {
         }
         match self {
             Self::Whole(a) => record.push_field(&a.value(row).to_string()),
+            Self::Signed(a) => record.push_field(&a.value(row).to_string()),
+            Self::LargeText(a) => record.push_field(a.value(row)),
             Self::Real(a) => {
                 let value = a.value(row);
                 if value.is_finite() {
