@@ -50,7 +50,7 @@ pub enum Command {
     /// Monte Carlo campaign over the scenario's [dispersions]
     #[command(after_help = MC_HELP)]
     Mc(McArgs),
-    /// Summarize a whole campaign from the CSVs of its shards (or their concatenation)
+    /// Summarize a whole campaign from the CSV or Parquet files of its shards (or their concatenation)
     #[command(after_help = SUMMARIZE_HELP)]
     Summarize(SummarizeArgs),
     /// Fly a grid over one or two scenario keys
@@ -226,9 +226,13 @@ scenario's content hash included), and no run index may repeat; nothing but the 
 With --missing, a line of its own gives the `descent mc … --run-indices …` command that flies
 exactly the missing runs into a new CSV, which summarizes together with the rest.
 
+With --parquet PATH, every column of every row is also written as one Parquet file, the files
+joined in run order.
+
 Exit codes: 0 every run of the campaign is there; 1 some run indices are missing (they are
-listed); 2 the CSVs cannot be read, or mix campaigns, or repeat a run, or hold a row no
-campaign writes.";
+listed); 2 the files cannot be read (an unfinished `.partial` Parquet file among them), or mix
+campaigns, or repeat a run, or hold a row no campaign writes; 3 the joined Parquet file cannot
+be written.";
 
 #[derive(Debug, Args)]
 pub struct SummarizeArgs {
