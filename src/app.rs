@@ -99,7 +99,7 @@ fn resolve_shard(spec: Option<ShardSpec>) -> Result<Option<Shard>, Failure> {
 }
 
 fn law_options(args: &LawArgs) -> Result<LawOptions, Failure> {
-    args.options().map_err(|e| Failure::setup(anyhow::anyhow!(e)))
+    args.options().map_err(|e| Failure::setup(anyhow::Error::new(e)))
 }
 
 /// A scenario with its `--set`s and those the law flags stand for.

@@ -7,7 +7,7 @@ use clap::{Args, Parser, Subcommand};
 use descent_scenario::Briefing;
 
 use crate::session::EXIT_CODES;
-use crate::session::law::{LawAddress, LawOptions};
+use crate::session::law::{BadLawAddress, LawAddress, LawOptions};
 use crate::session::options::{
     CampaignOptions, ConsoleOptions, OutputOptions, Range, RecordOptions, RunIndices, Shard, SweepOptions,
     TablePaths,
@@ -366,7 +366,7 @@ impl From<&OutputArgs> for OutputOptions {
 
 impl LawArgs {
     /// The external law the flags ask for; a bad address is refused here (exit 2).
-    pub fn options(&self) -> Result<LawOptions, String> {
+    pub fn options(&self) -> Result<LawOptions, BadLawAddress> {
         let address = match (&self.law_exec, &self.law_connect) {
             (Some(command), _) => {
                 Some(LawAddress::Exec { command: command.clone(), folder: PathBuf::from(".") })

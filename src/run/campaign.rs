@@ -16,7 +16,7 @@ use super::campaign_report::{self, CampaignId, InvalidDraw, Limits, RowOutcome, 
 use super::envelope::{self, Envelope, Grid, Trace, Tracer};
 use super::ordered;
 use super::tables::RowsOut;
-use crate::session::law::{LawHandle, LawOptions, WorkerLaws};
+use crate::session::law::{LawError, LawHandle, LawOptions, LawUnavailable, WorkerLaws};
 use crate::session::options::TablePaths;
 use crate::session::options::{CampaignOptions, RunIndices};
 use crate::session::outputs::{RECORDINGS_FOLDER, default_recording_path};
@@ -68,6 +68,23 @@ impl RunResult {
     }
 }
 
+/// Why a campaign run (or a sweep's point) was not flown: no valid scenario, or no law.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error(transparent)]
+    Case(#[from] CaseError),
+    #[error(transparent)]
+    NoLaw(#[from] LawUnavailable),
+    #[error(transparent)]
+    Law(#[from] LawError),
+}
+
+impl From<descent_scenario::ScenarioError> for RunError {
+    fn from(error: descent_scenario::ScenarioError) -> Self {
+        Self::Case(CaseError::Scenario(error))
+    }
+}
+
 /// Why a campaign run has no valid scenario.
 #[derive(Debug, thiserror::Error)]
 pub enum CaseError {
@@ -96,10 +113,10 @@ pub fn fly(
     recorders: Vec<Box<dyn Recorder>>,
     interrupt: &Interrupt,
     law: Option<LawHandle>,
-) -> Result<Finished, String> {
+) -> Result<Finished, LawError> {
     let mut flight = Flight::new(scenario, (), recorders);
     if let Some(law) = law {
-        flight = flight.with_law(law).map_err(|e| e.to_string())?;
+        flight = flight.with_law(law)?;
     }
     // No journal is replayed, so advancing cannot fail.
     let _no_journal = flight.run_to_end(interrupt);
@@ -115,16 +132,15 @@ fn run_one(
     grid: Option<Grid>,
 ) -> RunResult {
     let tracer = grid.map(Tracer::new);
-    let flown = run_scenario(base, dispersions, seed, index).map_err(|e| e.to_string()).and_then(
-        |(draw, scenario)| {
+    let flown =
+        run_scenario(base, dispersions, seed, index).map_err(RunError::from).and_then(|(draw, scenario)| {
             let (recorders, trace) = match tracer {
                 Some((tracer, trace)) => (vec![Box::new(tracer) as Box<dyn Recorder>], Some(trace)),
                 None => (Vec::new(), None),
             };
             let finished = fly(scenario, recorders, &Interrupt::signals(), laws.get()?)?;
-            Ok((draw, finished.summary, trace.map(|t| envelope::take(&t))))
-        },
-    );
+            Ok::<_, RunError>((draw, finished.summary, trace.map(|t| envelope::take(&t))))
+        });
     match flown {
         Ok((draw, summary, trace)) => RunResult { draw, summary: Some(summary), error: None, trace },
         Err(error) => {
@@ -397,7 +413,7 @@ fn record_worst(
             .map_err(|e| Failure::running(anyhow::anyhow!(e)))?;
         let name = format!("{}-run{}", base.config.name, r.run_index);
         let path = default_recording_path(&name, Path::new(RECORDINGS_FOLDER));
-        let law = laws.get().map_err(|e| Failure::setup(anyhow::anyhow!(e)))?;
+        let law = laws.get().map_err(|e| Failure::setup(anyhow::Error::new(e)))?;
         let tracer = grid.map(Tracer::new);
         let (tracer, trace) = tracer.map_or((None, None), |(tracer, trace)| (Some(tracer), Some(trace)));
         record_one(scenario, &path, law, tracer)?;

@@ -110,7 +110,7 @@ fn read_all(paths: &[PathBuf]) -> Result<(Campaign, Vec<u64>), Failure> {
     let mut campaign: Option<Campaign> = None;
     let mut first_indices = Vec::with_capacity(paths.len());
     for path in paths {
-        let fail = |e: &dyn std::fmt::Display| Failure::setup(anyhow::anyhow!("{}: {e}", path.display()));
+        let fail = in_file(path);
         let mut first = None;
         each_row(path, summary_column, |columns, record| {
             let row = row_of(columns, record).map_err(|e| fail(&e))?;
@@ -134,6 +134,11 @@ fn read_all(paths: &[PathBuf]) -> Result<(Campaign, Vec<u64>), Failure> {
     Ok((campaign, first_indices))
 }
 
+/// A setup failure that names the file it is about.
+fn in_file(path: &Path) -> impl Fn(&dyn std::fmt::Display) -> Failure + '_ {
+    move |e| Failure::setup(anyhow::anyhow!("{}: {e}", path.display()))
+}
+
 /// Whether the summary reads a column (a Parquet file's other columns are not decoded).
 fn summary_column(name: &str) -> bool {
     READ.contains(&name)
@@ -152,7 +157,7 @@ fn each_row(
     wanted: fn(&str) -> bool,
     mut visit: impl FnMut(&Columns, &csv::StringRecord) -> Result<(), Failure>,
 ) -> Result<(), Failure> {
-    let fail = |e: &dyn std::fmt::Display| Failure::setup(anyhow::anyhow!("{}: {e}", path.display()));
+    let fail = in_file(path);
     if path.to_string_lossy().ends_with(".partial") {
         return Err(fail(
             &"an unfinished Parquet file: the campaign writing it was stopped before it ended \
@@ -212,7 +217,7 @@ fn each_parquet_row(
     wanted: fn(&str) -> bool,
     mut visit: impl FnMut(&Columns, &csv::StringRecord) -> Result<(), Failure>,
 ) -> Result<(), Failure> {
-    let fail = |e: &dyn std::fmt::Display| Failure::setup(anyhow::anyhow!("{}: {e}", path.display()));
+    let fail = in_file(path);
     let mut rows = descent_record::parquet::ParquetRows::open(path, wanted)
         .map_err(|e| Failure::setup(anyhow::Error::new(e)))?;
     let columns = Columns::of(rows.header()).map_err(|e| fail(&e))?;

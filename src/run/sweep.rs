@@ -5,6 +5,7 @@ use std::fmt::Write as _;
 
 use std::time::Instant;
 
+use super::campaign::RunError;
 use super::ordered;
 use super::tables::RowsOut;
 use crate::session::law::{LawOptions, WorkerLaws};
@@ -55,8 +56,9 @@ pub fn run(base: Scenario, options: &SweepOptions, law: &LawOptions) -> Result<O
     let laws = WorkerLaws::new(&base, law, options.tables.first(), pool.current_num_threads());
     let fly = |index: u64| {
         let values = grid.values(usize::try_from(index).ok()?);
-        let flown = grid.scenario(&base, &values).map_err(|e| e.to_string()).and_then(|scenario| {
-            laws.get().and_then(|law| super::campaign::fly(scenario, Vec::new(), &Interrupt::signals(), law))
+        let flown = grid.scenario(&base, &values).map_err(RunError::from).and_then(|scenario| {
+            let law = laws.get()?;
+            Ok::<_, RunError>(super::campaign::fly(scenario, Vec::new(), &Interrupt::signals(), law)?)
         });
         let outcome = match flown {
             Ok(finished) if finished.summary.end_reason == RunEnd::Ended(EndReason::Interrupted) => {
@@ -66,7 +68,7 @@ pub fn run(base: Scenario, options: &SweepOptions, law: &LawOptions) -> Result<O
                 Some(e) => Err(FlightFailed(e.clone())),
                 None => Ok(finished.summary),
             },
-            Err(e) => Err(FlightFailed(e)),
+            Err(e) => Err(FlightFailed(e.to_string())),
         };
         Some(Point { values, outcome })
     };

@@ -46,22 +46,24 @@ pub enum LawAddress {
     Tcp(SocketAddr),
 }
 
+/// An external law's address descent cannot reach (not unix:PATH, or not on loopback).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct BadLawAddress(String);
+
 impl LawAddress {
     /// `unix:PATH` or `tcp:127.0.0.1:PORT` (loopback only).
-    pub fn connect(text: &str) -> Result<Self, String> {
+    pub fn connect(text: &str) -> Result<Self, BadLawAddress> {
         if let Some(path) = text.strip_prefix("unix:") {
             return Ok(LawAddress::Unix(PathBuf::from(path)));
         }
+        let bad = |why: &str| BadLawAddress(format!("`{}`: {why}", shown(text)));
         let Some(address) = text.strip_prefix("tcp:") else {
-            return Err(format!("`{}`: expected unix:PATH or tcp:127.0.0.1:PORT", shown(text)));
+            return Err(bad("expected unix:PATH or tcp:127.0.0.1:PORT"));
         };
-        let address: SocketAddr =
-            address.parse().map_err(|_| format!("`{}`: expected tcp:127.0.0.1:PORT", shown(text)))?;
+        let address: SocketAddr = address.parse().map_err(|_| bad("expected tcp:127.0.0.1:PORT"))?;
         if !address.ip().is_loopback() {
-            return Err(format!(
-                "`{}`: an external law is reached on loopback only (127.0.0.1 or ::1)",
-                shown(text)
-            ));
+            return Err(bad("an external law is reached on loopback only (127.0.0.1 or ::1)"));
         }
         Ok(LawAddress::Tcp(address))
     }
@@ -119,7 +121,7 @@ pub fn open(
         (Some(address), _, _) => address.clone(),
         (None, Some(command), _) => LawAddress::Exec { command: command.clone(), folder },
         (None, None, Some(text)) => {
-            LawAddress::connect(text).map_err(|e| Failure::setup(anyhow::anyhow!(e)))?
+            LawAddress::connect(text).map_err(|e| Failure::setup(anyhow::Error::new(e)))?
         }
         (None, None, None) => {
             return Err(Failure::setup(anyhow::anyhow!(
@@ -159,12 +161,15 @@ impl<'a> WorkerLaws<'a> {
     }
 
     /// This worker's law (None when the scenario flies none).
-    pub fn get(&self) -> Result<Option<LawHandle>, String> {
+    pub fn get(&self) -> Result<Option<LawHandle>, LawUnavailable> {
         if self.scenario.config.control.mode != ControlMode::External {
             return Ok(None);
         }
         let worker = rayon::current_thread_index().unwrap_or(0);
-        let slot = self.slots.get(worker % self.slots.len()).ok_or("no worker slot")?;
+        let slot = self
+            .slots
+            .get(worker % self.slots.len())
+            .ok_or_else(|| LawUnavailable("no worker slot".into()))?;
         let mut slot = slot.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
         if let Some(law) = slot.as_ref() {
             return Ok(Some(law.clone()));
@@ -174,7 +179,7 @@ impl<'a> WorkerLaws<'a> {
             path.with_file_name(format!("{stem}.law-{worker}.log"))
         });
         let law = open(self.scenario, self.options, stderr, Interrupt::signals())
-            .map_err(|f| format!("{:#}", f.error))?;
+            .map_err(|f| LawUnavailable(format!("{:#}", f.error)))?;
         *slot = law.clone();
         Ok(law)
     }
@@ -204,6 +209,11 @@ pub struct LawSettings {
     /// Where a started law's stderr goes: a file, or descent's own stderr.
     pub stderr: Option<PathBuf>,
 }
+
+/// Why a campaign's worker has no external law to fly with (it could not be started).
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct LawUnavailable(String);
 
 /// Why the law could not be started or spoken to outside a flight's periods.
 #[derive(Debug, thiserror::Error)]
@@ -378,7 +388,7 @@ impl LawConnection {
         let (kind, answer) = self.receive(self.timeout).map_err(|e| fault(&e))?;
         self.round_trips.push(started.elapsed());
         match kind.as_str() {
-            "demand" => parse_demand(&answer, request.seq).map_err(LawFault::Failed),
+            "demand" => parse_demand(&answer, request.seq),
             "error" => {
                 Err(LawFault::Failed(format!("the law said: {}", shown(&text_of(&answer, "message")))))
             }
@@ -535,18 +545,20 @@ pub fn step_message(request: &LawRequest) -> Value {
 }
 
 /// A demand message: its `seq` must be the request's, its numbers finite.
-pub fn parse_demand(message: &Map<String, Value>, seq: u64) -> Result<LawReply, String> {
+pub fn parse_demand(message: &Map<String, Value>, seq: u64) -> Result<LawReply, LawFault> {
     match message.get("seq").and_then(Value::as_u64) {
         Some(got) if got == seq => {}
-        Some(got) => return Err(format!("a demand for period {got} where period {seq} was asked")),
-        None => return Err("a demand without an integer `seq`".into()),
+        Some(got) => {
+            return Err(LawFault::Failed(format!("a demand for period {got} where period {seq} was asked")));
+        }
+        None => return Err(LawFault::Failed("a demand without an integer `seq`".into())),
     }
-    let number = |key: &str| -> Result<Option<f64>, String> {
+    let number = |key: &str| -> Result<Option<f64>, LawFault> {
         match message.get(key) {
             None => Ok(None),
             Some(value) => match value.as_f64() {
                 Some(v) if v.is_finite() => Ok(Some(v)),
-                _ => Err(format!("`{key}` is not a finite number")),
+                _ => Err(LawFault::Failed(format!("`{key}` is not a finite number"))),
             },
         }
     };
@@ -561,10 +573,10 @@ pub fn parse_demand(message: &Map<String, Value>, seq: u64) -> Result<LawReply, 
             Demand::Torque(Torque { roll_n_m, transverse_n_m })
         }
         _ => {
-            return Err(
+            return Err(LawFault::Failed(
                 "a demand needs `u_omega` and `u_alpha`, or `torque_roll_n_m` and `torque_transverse_n_m`"
                     .into(),
-            );
+            ));
         }
     };
     let log = match message.get("log") {
@@ -573,10 +585,10 @@ pub fn parse_demand(message: &Map<String, Value>, seq: u64) -> Result<LawReply, 
             .iter()
             .map(|(name, value)| match value.as_f64() {
                 Some(v) if v.is_finite() => Ok((shown(name), v)),
-                _ => Err(format!("log value `{}` is not a finite number", shown(name))),
+                _ => Err(LawFault::Failed(format!("log value `{}` is not a finite number", shown(name)))),
             })
             .collect::<Result<_, _>>()?,
-        Some(_) => return Err("`log` must be an object of numbers".into()),
+        Some(_) => return Err(LawFault::Failed("`log` must be an object of numbers".into())),
     };
     Ok(LawReply { demand, log })
 }
@@ -634,7 +646,8 @@ fn demand_bits(demand: &Demand) -> (u8, u64, u64) {
     }
 }
 
-fn describe_answer(answer: &Result<LawReply, String>) -> String {
+/// An answer as the verification reports it: the demand's numbers, or the fault.
+fn describe_answer(answer: Result<&LawReply, &dyn std::fmt::Display>) -> String {
     match answer {
         Ok(reply) => match reply.demand {
             Demand::Signals(u) => format!("u_omega {:e}, u_alpha {:e}", u.u_omega, u.u_alpha),
@@ -642,7 +655,7 @@ fn describe_answer(answer: &Result<LawReply, String>) -> String {
                 format!("torque_roll {:e} N*m, torque_transverse {:e} N*m", m.roll_n_m, m.transverse_n_m)
             }
         },
-        Err(fault) => format!("a fault ({})", shown(fault)),
+        Err(fault) => format!("a fault ({})", shown(&fault.to_string())),
     }
 }
 
@@ -656,7 +669,6 @@ impl LawPort for VerifyPort {
         if let Err(LawFault::Interrupted) = live {
             return Err(LawFault::Interrupted);
         }
-        let live = live.map_err(|e| e.to_string());
         let same = match (&live, &recorded.answer) {
             (Ok(a), Ok(b)) => demand_bits(&a.demand) == demand_bits(&b.demand),
             (Err(_), Err(_)) => true,
@@ -669,8 +681,8 @@ impl LawPort for VerifyPort {
                 "period {} (t = {} s) differs: the journal has {}, the law answers {}",
                 request.seq,
                 seconds(request.t_ns),
-                describe_answer(&recorded.answer),
-                describe_answer(&live)
+                describe_answer(recorded.answer.as_ref().map_err(|e| e as &dyn std::fmt::Display)),
+                describe_answer(live.as_ref().map_err(|e| e as &dyn std::fmt::Display))
             ));
         }
         recorded.answer.map_err(LawFault::Failed)
@@ -686,7 +698,7 @@ mod tests {
         assert!(LawAddress::connect("tcp:127.0.0.1:7000").is_ok());
         assert!(LawAddress::connect("tcp:[::1]:7000").is_ok());
         let refused = LawAddress::connect("tcp:10.0.0.1:7000").unwrap_err();
-        assert!(refused.contains("loopback"), "{refused}");
+        assert!(refused.to_string().contains("loopback"), "{refused}");
         assert!(LawAddress::connect("udp:1").is_err());
         assert_eq!(LawAddress::connect("unix:/tmp/x").unwrap(), LawAddress::Unix("/tmp/x".into()));
     }
@@ -697,10 +709,16 @@ mod tests {
         assert!(parse(r#"{"type":"demand","seq":3,"u_omega":-1.5,"u_alpha":2}"#).is_ok());
         assert!(parse(r#"{"type":"demand","seq":3,"torque_roll_n_m":1,"torque_transverse_n_m":0}"#).is_ok());
         assert!(
-            parse(r#"{"type":"demand","seq":2,"u_omega":1,"u_alpha":2}"#).unwrap_err().contains("period 2")
+            parse(r#"{"type":"demand","seq":2,"u_omega":1,"u_alpha":2}"#)
+                .unwrap_err()
+                .to_string()
+                .contains("period 2")
         );
         assert!(
-            parse(r#"{"type":"demand","seq":3,"u_omega":null,"u_alpha":2}"#).unwrap_err().contains("finite")
+            parse(r#"{"type":"demand","seq":3,"u_omega":null,"u_alpha":2}"#)
+                .unwrap_err()
+                .to_string()
+                .contains("finite")
         );
         assert!(parse(r#"{"type":"demand","seq":3,"u_omega":1}"#).is_err());
         let logged = parse(r#"{"type":"demand","seq":3,"u_omega":1,"u_alpha":2,"log":{"k":4}}"#).unwrap();

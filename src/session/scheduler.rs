@@ -144,10 +144,11 @@ fn aws_batch(
 mod tests {
     use super::*;
 
-    fn resolve(spec: &str, vars: &[(&str, &str)]) -> Result<(u64, u64), String> {
-        let spec: ShardSpec = spec.parse().map_err(|e: super::super::options::OptionError| e.why)?;
+    fn resolve(spec: &str, vars: &[(&str, &str)]) -> Result<(u64, u64), ShardError> {
+        let spec: ShardSpec =
+            spec.parse().map_err(|e: super::super::options::OptionError| ShardError(e.why))?;
         let env = |name: &str| vars.iter().find(|(k, _)| *k == name).map(|(_, v)| v.to_string());
-        spec.resolve(env).map(|(s, _)| (s.index, s.count)).map_err(|e| e.to_string())
+        spec.resolve(env).map(|(s, _)| (s.index, s.count))
     }
 
     #[test]
@@ -166,10 +167,13 @@ mod tests {
         assert_eq!(slurm("0", "0", Some("1")), Ok((1, 4)));
         assert_eq!(slurm("16", "10", Some("2")), Ok((4, 4)), "--array=10-16:2");
         assert!(slurm("11", "10", Some("2")).is_err(), "not a task of 10-16:2");
-        assert!(slurm("18", "10", Some("2")).unwrap_err().contains("shard 5 of 4"));
-        assert!(slurm("x", "1", None).unwrap_err().contains("not a whole number"));
+        assert!(slurm("18", "10", Some("2")).unwrap_err().to_string().contains("shard 5 of 4"));
+        assert!(slurm("x", "1", None).unwrap_err().to_string().contains("not a whole number"));
         assert!(
-            resolve("auto", &[("SLURM_ARRAY_TASK_ID", "3")]).unwrap_err().contains("SLURM_ARRAY_TASK_MIN")
+            resolve("auto", &[("SLURM_ARRAY_TASK_ID", "3")])
+                .unwrap_err()
+                .to_string()
+                .contains("SLURM_ARRAY_TASK_MIN")
         );
     }
 
@@ -177,16 +181,18 @@ mod tests {
     fn kubernetes_needs_the_count_and_aws_batch_gives_it() {
         assert_eq!(resolve("auto/8", &[("JOB_COMPLETION_INDEX", "0")]), Ok((1, 8)));
         assert_eq!(resolve("auto/8", &[("JOB_COMPLETION_INDEX", "7")]), Ok((8, 8)));
-        assert!(resolve("auto", &[("JOB_COMPLETION_INDEX", "0")]).unwrap_err().contains("auto/N"));
+        assert!(
+            resolve("auto", &[("JOB_COMPLETION_INDEX", "0")]).unwrap_err().to_string().contains("auto/N")
+        );
         assert!(resolve("auto/8", &[("JOB_COMPLETION_INDEX", "8")]).is_err());
         let aws = [("AWS_BATCH_JOB_ARRAY_INDEX", "2"), ("AWS_BATCH_JOB_ARRAY_SIZE", "3")];
         assert_eq!(resolve("auto", &aws), Ok((3, 3)));
-        assert!(resolve("auto/4", &aws).unwrap_err().contains("says 3"));
+        assert!(resolve("auto/4", &aws).unwrap_err().to_string().contains("says 3"));
     }
 
     #[test]
     fn nothing_set_is_refused_and_fixed_shards_ignore_the_environment() {
-        assert!(resolve("auto", &[]).unwrap_err().contains("none of SLURM_ARRAY_TASK_ID"));
+        assert!(resolve("auto", &[]).unwrap_err().to_string().contains("none of SLURM_ARRAY_TASK_ID"));
         assert_eq!(resolve("2/5", &[("JOB_COMPLETION_INDEX", "0")]), Ok((2, 5)));
         assert!(resolve("auto/0", &[]).is_err());
         assert!(resolve("autox", &[]).is_err());
