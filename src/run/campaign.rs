@@ -641,18 +641,14 @@ fn metadata(base: &Scenario, campaign: &CampaignOptions, scenario_hash: &str) ->
         (None, Some(s)) => format!("{}/{}", s.index, s.count),
         (None, None) => "all".to_string(),
     };
-    [
-        ("scenario", scenario),
-        ("overrides", serde_json::to_string(&overrides).unwrap_or_default()),
-        ("scenario_hash", scenario_hash.to_string()),
-        ("seed", campaign.seed.to_string()),
-        ("runs", campaign.runs.to_string()),
-        ("shard", shard),
-        ("descent_version", env!("CARGO_PKG_VERSION").to_string()),
-    ]
-    .into_iter()
-    .map(|(key, value)| (format!("descent.{key}"), value))
-    .collect()
+    super::tables::campaign_metadata(
+        &scenario,
+        &overrides,
+        scenario_hash,
+        campaign.seed,
+        campaign.runs,
+        &shard,
+    )
 }
 
 impl RunTable {

@@ -308,20 +308,18 @@ fn write_joined(
 #[cfg(feature = "parquet")]
 fn joined_metadata(identity: &[String; CAMPAIGN_COLUMNS.len()]) -> Vec<(String, String)> {
     let words = shlex::split(&identity[0]).unwrap_or_default();
-    let scenario = words.first().cloned().unwrap_or_default();
-    let overrides: Vec<&String> = words.iter().skip(1).filter(|w| *w != "--set").collect();
-    [
-        ("scenario", scenario),
-        ("overrides", serde_json::to_string(&overrides).unwrap_or_default()),
-        ("scenario_hash", identity[3].clone()),
-        ("seed", identity[1].clone()),
-        ("runs", identity[2].clone()),
-        ("shard", "all".to_string()),
-        ("descent_version", env!("CARGO_PKG_VERSION").to_string()),
-    ]
-    .into_iter()
-    .map(|(key, value)| (format!("descent.{key}"), value))
-    .collect()
+    let scenario = words.first().map_or("", String::as_str);
+    let overrides: Vec<&str> = words.iter().skip(1).map(String::as_str).filter(|w| *w != "--set").collect();
+    // The identity was checked (id_of_cells) before anything is joined.
+    let whole = |cell: &String| cell.parse::<u64>().unwrap_or_default();
+    super::tables::campaign_metadata(
+        scenario,
+        &overrides,
+        &identity[3],
+        whole(&identity[1]),
+        whole(&identity[2]),
+        "all",
+    )
 }
 
 /// The text up to and including its last newline (all of it when it ends with one).

@@ -6,6 +6,31 @@ use crate::session::options::TablePaths;
 use anyhow::Context;
 use descent_record::{ColumnKind, CsvTable};
 
+/// A campaign's Parquet key-value metadata (`descent.scenario`, `descent.overrides` as a JSON
+/// array, `descent.scenario_hash`, `descent.seed`, `descent.runs`, `descent.shard`,
+/// `descent.descent_version`), the same for a campaign's file and a joined one.
+pub fn campaign_metadata(
+    scenario: &str,
+    overrides: &[&str],
+    scenario_hash: &str,
+    seed: u64,
+    runs: u64,
+    shard: &str,
+) -> Vec<(String, String)> {
+    [
+        ("scenario", scenario.to_string()),
+        ("overrides", serde_json::to_string(overrides).unwrap_or_default()),
+        ("scenario_hash", scenario_hash.to_string()),
+        ("seed", seed.to_string()),
+        ("runs", runs.to_string()),
+        ("shard", shard.to_string()),
+        ("descent_version", env!("CARGO_PKG_VERSION").to_string()),
+    ]
+    .into_iter()
+    .map(|(key, value)| (format!("descent.{key}"), value))
+    .collect()
+}
+
 /// A table of rows being written to every file asked for.
 pub struct RowsOut {
     csv: Option<CsvTable>,
