@@ -926,3 +926,24 @@ fn spawn_that_gives_up_leaves_no_process_of_the_viewer_behind() {
         && !std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap_or_default().contains(") Z ");
     assert!(!alive, "the wrapper's viewer {pid} still runs");
 }
+
+#[test]
+fn a_body_no_rigid_body_can_be_is_refused_before_any_model_flies() {
+    for model in ["paper", "rigid_body"] {
+        let check: &[&str] = &["check", "bakry2022"];
+        let sim: &[&str] = &["sim", "bakry2022", "--quiet", "--no-record"];
+        for command in [check, sim] {
+            let out = descent()
+                .args(command)
+                .arg("--set")
+                .arg(format!("attitude.model={model}"))
+                .args(["--set", "vehicle.inertia_axial_kg_m2=500"])
+                .output()
+                .unwrap();
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(2), "{command:?} {model}: {stderr}");
+            assert!(stderr.contains("vehicle.inertia_axial_kg_m2"), "{stderr}");
+            assert!(stderr.contains("no rigid body has I_x > I_y + I_z"), "{stderr}");
+        }
+    }
+}

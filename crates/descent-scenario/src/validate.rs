@@ -6,7 +6,7 @@ use std::sync::Arc;
 use super::checker::Checker;
 use super::doc;
 use super::error::{NotAllowed, TableReadError, cap_echo};
-use super::raw::{AtmosphereModel, EventKind, RawScenario};
+use super::raw::{AtmosphereModel, EventKind, RawScenario, RawVehicle};
 use super::{ExternalLawKeys, Location, Override, Problem, Scenario, ScenarioError, Source};
 use descent_core::config::{Config, Criteria, EndConfig, Event, EventAction};
 use descent_core::config::{KeyPath, Segment};
@@ -230,6 +230,25 @@ fn load_table(
     }
 }
 
+/// A body's principal moments obey the triangle inequality (I_x ≤ I_y + I_z, since
+/// I_y + I_z − I_x = 2∫x² dm ≥ 0): with I_y = I_z = I, no body has I_x > 2·I, and a model
+/// flying one would be flying nothing real. Each moment's own sign is checked beside it.
+fn check_inertia_triangle(v: &RawVehicle, c: &mut Checker) {
+    let (axial, transverse) = (v.inertia_axial_kg_m2, v.inertia_transverse_kg_m2);
+    if axial > 0.0 && transverse > 0.0 && transverse.is_finite() {
+        c.require(
+            "vehicle",
+            "inertia_axial_kg_m2",
+            axial,
+            axial <= 2.0 * transverse,
+            &format!(
+                "at most 2 × vehicle.inertia_transverse_kg_m2 = {} (no rigid body has I_x > I_y + I_z)",
+                2.0 * transverse
+            ),
+        );
+    }
+}
+
 fn key(text: &str) -> KeyPath {
     KeyPath::parse(text).unwrap_or_default()
 }
@@ -260,6 +279,7 @@ fn check(
             v.inertia_transverse_kg_m2,
         ),
     };
+    check_inertia_triangle(v, c);
     let a = &raw.aero;
     let s = &raw.asymmetry;
     let aero = Aero {
@@ -652,6 +672,55 @@ fn check_set_events(scenario: &Scenario, c: &mut Checker) {
                     format!("setting `{path}` fails: {}", what.join("; ")),
                 );
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{Override, ScenarioError};
+
+    fn load_with(sets: &[&str]) -> Result<crate::Scenario, ScenarioError> {
+        let overrides: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
+        crate::load("bakry2022", &overrides)
+    }
+
+    fn refusal(sets: &[&str]) -> (String, String) {
+        let error = load_with(sets).expect_err("a non-physical body must be refused");
+        let problem = error.problems().first().expect("refused with a problem").clone();
+        (problem.key, problem.message)
+    }
+
+    #[test]
+    fn an_axial_moment_above_twice_the_transverse_breaks_the_triangle_inequality() {
+        let (key, message) = refusal(&["vehicle.inertia_axial_kg_m2=443"]);
+        assert_eq!(key, "vehicle.inertia_axial_kg_m2");
+        assert!(message.contains("at most 2 × vehicle.inertia_transverse_kg_m2 = 442.8"), "{message}");
+        // The rule reads the transverse moment actually given, not the file's.
+        let (key, _) = refusal(&["vehicle.inertia_transverse_kg_m2=100"]);
+        assert_eq!(key, "vehicle.inertia_axial_kg_m2");
+    }
+
+    #[test]
+    fn a_flat_disc_is_the_limit_and_is_accepted() {
+        // A thin disc has I_x = 2·I exactly: the bound itself is a real body.
+        assert!(load_with(&["vehicle.inertia_axial_kg_m2=442.8"]).is_ok());
+        assert!(
+            load_with(&["vehicle.inertia_axial_kg_m2=1", "vehicle.inertia_transverse_kg_m2=1000"]).is_ok()
+        );
+    }
+
+    #[test]
+    fn moments_that_are_not_positive_are_refused_each_under_its_own_key() {
+        for (set, key) in [
+            ("vehicle.inertia_axial_kg_m2=0", "vehicle.inertia_axial_kg_m2"),
+            ("vehicle.inertia_axial_kg_m2=-270", "vehicle.inertia_axial_kg_m2"),
+            ("vehicle.inertia_transverse_kg_m2=0", "vehicle.inertia_transverse_kg_m2"),
+            ("vehicle.inertia_transverse_kg_m2=-1", "vehicle.inertia_transverse_kg_m2"),
+        ] {
+            let error = load_with(&[set]).expect_err(set);
+            let keys: Vec<&str> = error.problems().iter().map(|p| p.key.as_str()).collect();
+            assert_eq!(keys, [key], "{set}: {error}");
         }
     }
 }
