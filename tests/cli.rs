@@ -947,3 +947,32 @@ fn a_body_no_rigid_body_can_be_is_refused_before_any_model_flies() {
         }
     }
 }
+
+#[test]
+fn euler_inflating_a_bodys_coning_energy_is_warned_about_with_the_step_that_cures_it() {
+    let rigid = ["--set", "attitude.model=rigid_body"];
+    let out = descent().args(["check", "bakry2022-blunt"]).args(rigid).output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}");
+    assert!(stdout.contains("warning: fixed Euler at h = 0.001 s multiplies the coning energy"), "{stdout}");
+    assert!(stdout.contains("integrator.method = \"rk4\""), "{stdout}");
+
+    let sim = |extra: &[&str]| {
+        let out = descent().args(["sim", "bakry2022-blunt", "--no-record"]).args(extra).output().unwrap();
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    let warned = sim(&rigid);
+    assert!(warned.contains("warning:") && warned.contains("energy"), "{warned}");
+    assert!(warned.contains("integrator.step_s <="), "{warned}");
+    // The paper model has no oscillation to inflate; RK4 drains it; --quiet prints errors only.
+    for quiet in [
+        &[][..],
+        &["--set", "attitude.model=rigid_body", "--set", "integrator.method=rk4"],
+        &["--quiet", "--set", "attitude.model=rigid_body"],
+    ] {
+        let stderr = sim(quiet);
+        assert!(!stderr.contains("energy"), "{quiet:?}: {stderr}");
+    }
+    let paper = descent().args(["check", "bakry2022-blunt"]).output().unwrap();
+    assert!(!String::from_utf8_lossy(&paper.stdout).contains("energy"));
+}

@@ -74,6 +74,7 @@ pub fn describe(s: &Scenario) -> String {
         StepControl::Grid => format!("{label}, h = {h} s"),
     };
     let _ = writeln!(out, "\nintegrator: {method}");
+    describe_coning_energy(&mut out, s);
     let _ = writeln!(
         out,
         "atmosphere: {} (valid from {} to {} m); end at {} m or {} s; samples every {} s",
@@ -153,6 +154,23 @@ fn describe_rigid_body(out: &mut String, s: &Scenario, omega_rad_s: f64) {
             "  transverse authority against the paper's mapping: omega/omega_alpha = {:.4}",
             omega_rad_s / omega_alpha
         );
+    }
+}
+
+/// What the fixed step does to a body's coning energy over the flight (nothing for the
+/// paper model or an error-controlled step).
+fn describe_coning_energy(out: &mut String, s: &Scenario) {
+    let Some(growth) = analysis::energy::coning_energy_growth(&s.config) else {
+        return;
+    };
+    let _ = writeln!(
+        out,
+        "  coning energy over the flight (faster mode, uncontrolled trajectory): x{:.4} (limit {})",
+        growth.factor,
+        analysis::energy::ENERGY_FACTOR_LIMIT
+    );
+    if growth.exceeds_limit() {
+        let _ = writeln!(out, "  warning: {}", growth.warning());
     }
 }
 

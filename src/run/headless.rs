@@ -29,6 +29,12 @@ pub struct Flying {
 
 /// Flies `scenario` to its end and reports as `output` asks.
 pub fn run(scenario: Scenario, output: &OutputOptions, flying: &Flying) -> Result<Outcome, Failure> {
+    if !output.quiet
+        && let Some(growth) = descent_core::analysis::energy::coning_energy_growth(&scenario.config)
+        && growth.exceeds_limit()
+    {
+        say(&format!("warning: {}", growth.warning()));
+    }
     fly(scenario, output, Launch::Fresh(flying))
 }
 

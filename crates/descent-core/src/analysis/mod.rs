@@ -2,6 +2,7 @@
 //! map x(n+1) = Φ·x(n), Φ = diag(λ_α, λ_ω), λ = 1 − ε·h·K, and its closed form; and the
 //! statistics of campaigns.
 
+pub mod energy;
 pub mod normal;
 pub mod stats;
 

@@ -87,6 +87,11 @@ impl Integrator for FixedEuler {
     const LABEL: &'static str = "fixed Euler";
     const STEP_CONTROL: StepControl = StepControl::Grid;
 
+    /// R(z) = 1 + z: |1 + i·h·ω|² = 1 + (h·ω)², a gain at every step, however small.
+    fn oscillation_energy_gain(h_omega: f64) -> Option<f64> {
+        Some(1.0 + h_omega * h_omega)
+    }
+
     fn new(config: &IntegratorConfig) -> Self {
         FixedEuler::new(config.step_ns)
     }

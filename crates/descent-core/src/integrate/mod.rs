@@ -194,6 +194,13 @@ pub trait Integrator: Clone + std::fmt::Debug + PartialEq {
     /// Carries on from the step another stepper proposed (a `set` of an integrator key
     /// during a flight); only an error-controlled method has one to carry on from.
     fn resume_from(&mut self, _proposed_ns: i64) {}
+
+    /// What one step multiplies the energy of an undamped oscillation by, at h·ω =
+    /// `h_omega` (|R(i·h·ω)|², R the method's stability function); `None` for a method whose
+    /// step an error estimate chooses, which has no one step to judge.
+    fn oscillation_energy_gain(_h_omega: f64) -> Option<f64> {
+        None
+    }
 }
 
 /// Declares the methods: one line per method, `Variant => Type`. It generates [`Method`]
@@ -226,6 +233,13 @@ macro_rules! integrators {
             pub fn step_control(self) -> StepControl {
                 match self {
                     $(Method::$variant => <$integrator as Integrator>::STEP_CONTROL),+
+                }
+            }
+
+            /// See [`Integrator::oscillation_energy_gain`].
+            pub fn oscillation_energy_gain(self, h_omega: f64) -> Option<f64> {
+                match self {
+                    $(Method::$variant => <$integrator as Integrator>::oscillation_energy_gain(h_omega)),+
                 }
             }
         }

@@ -33,6 +33,15 @@ impl Integrator for Rk4 {
     const LABEL: &'static str = "RK4";
     const STEP_CONTROL: StepControl = StepControl::Grid;
 
+    /// R(z) = 1 + z + z²/2 + z³/6 + z⁴/24 at z = i·x: |R|² = 1 − x⁶/72 + x⁸/576, a loss
+    /// below x = √8 ≈ 2.83.
+    fn oscillation_energy_gain(h_omega: f64) -> Option<f64> {
+        let x2 = h_omega * h_omega;
+        let real = 1.0 - x2 / 2.0 + x2 * x2 / 24.0;
+        let imaginary = h_omega * (1.0 - x2 / 6.0);
+        Some(real * real + imaginary * imaginary)
+    }
+
     fn new(config: &IntegratorConfig) -> Self {
         Rk4::new(config.step_ns)
     }
