@@ -383,3 +383,137 @@ fn the_asymmetry_moments_reproduce_the_paper_s_equations() {
         );
     }
 }
+
+/// Each term of the right-hand side pinned on its own (docs/model.md section 13), so that a
+/// wrong inertia, sign or coefficient in one of them cannot hide behind the others.
+mod terms {
+    use super::*;
+
+    /// A body at rest along the velocity in vacuum: only what the test puts in acts.
+    fn at_rest() -> RigidState {
+        RigidState { body_rates_rad_s: [0.0; 3], ..RigidState::at_entry(&entry(0.0, 0.0)) }
+    }
+
+    fn rates_with(body: &RigidDynamics, x: &RigidState, q_pa: f64, torque: Vector3<f64>) -> RigidState {
+        let env = Environment { dynamic_pressure_pa: q_pa, ..Environment::default() };
+        body.rates(x, &env, torque)
+    }
+
+    #[test]
+    fn a_roll_torque_spins_the_body_at_torque_over_the_axial_moment() {
+        let body = RigidDynamics::new(&model(symmetric_aero(), 0.0));
+        let v = vehicle();
+        let spin_up = rates_with(&body, &at_rest(), 0.0, Vector3::new(12.5, 0.0, 0.0));
+        assert_eq!(spin_up.body_rates_rad_s, [12.5 / v.inertia_axial_kg_m2, 0.0, 0.0]);
+        let pitch_up = rates_with(&body, &at_rest(), 0.0, Vector3::new(0.0, 20.0, -2.0));
+        assert_eq!(pitch_up.body_rates_rad_s, [0.0, 20.0 / v.inertia_transverse_kg_m2, -2.0 / 221.4]);
+    }
+
+    #[test]
+    fn the_gyroscopic_terms_of_euler_s_equations_couple_the_transverse_rates_through_the_spin() {
+        let body = RigidDynamics::new(&model(symmetric_aero(), 0.0));
+        let (ix, it) = (270.0, 221.4);
+        let x = RigidState { body_rates_rad_s: [0.3, 0.2, 0.1], ..at_rest() };
+        let [p, q, r] = x.body_rates_rad_s;
+        let rates = rates_with(&body, &x, 0.0, Vector3::zeros()).body_rates_rad_s;
+        // I·ω̇_y = −(I_x − I)·p·r and I·ω̇_z = −(I − I_x)·p·q; the spin itself is free.
+        assert_eq!(rates[0], 0.0);
+        assert!((rates[1] - (-(ix - it) * p * r / it)).abs() < 1e-17, "{rates:?}");
+        assert!((rates[2] - (-(it - ix) * p * q / it)).abs() < 1e-17, "{rates:?}");
+    }
+
+    #[test]
+    fn on_a_circular_orbit_the_downrange_angle_grows_at_speed_over_radius() {
+        // In vacuum at the circular speed √(g0·R0²/r) the trajectory stays level and
+        // Θ(t) = V·t/r; a body that starts along the velocity without turning keeps its axis
+        // fixed in inertial space, so the velocity leaves it and α(t) = Θ(t).
+        let m = model(symmetric_aero(), 0.0);
+        let body = RigidDynamics::new(&m);
+        let radius_m = 3_390_000.0 + 100_000.0;
+        let speed_m_s = (3.86 * 3_390_000.0_f64.powi(2) / radius_m).sqrt();
+        let start = State { velocity_m_s: speed_m_s, flight_path_rad: 0.0, ..entry(0.0, 0.0) };
+        let mut x = RigidState::at_entry(&start);
+        let dynamics = |x: &RigidState| body.rates(x, &RigidDynamics::environment(&m, x), Vector3::zeros());
+        let mut stepper = Rk4::new(STEP_NS);
+        let steps = 100_000;
+        for i in 0..steps {
+            let f0 = dynamics(&x);
+            x = stepper.step(&dynamics, i * STEP_NS, &x, &f0, i64::MAX).unwrap().state;
+        }
+        let expected_rad = speed_m_s * (steps as f64 * 1e-3) / radius_m;
+        assert!(expected_rad > 0.09, "the test must turn the velocity: {expected_rad}");
+        assert!((x.downrange_rad - expected_rad).abs() < 1e-9, "{} against {expected_rad}", x.downrange_rad);
+        assert!(x.flight_path_rad.abs() < 1e-9 && (x.altitude_m - 100_000.0).abs() < 1e-3, "{x:?}");
+        let alpha_rad = RigidDynamics::view(&x, 0.0).alpha_rad;
+        assert!((alpha_rad - expected_rad).abs() < 1e-9, "alpha {alpha_rad} against {expected_rad}");
+    }
+
+    #[test]
+    fn the_downrange_rate_is_the_horizontal_speed_over_the_distance_from_the_centre() {
+        let body = RigidDynamics::new(&model(symmetric_aero(), 0.0));
+        for gamma in [-0.6, -0.17, 0.0, 0.3] {
+            let start = State { flight_path_rad: gamma, ..entry(0.1, 0.0) };
+            let x = RigidState::at_entry(&start);
+            let expected = 3500.0 * gamma.cos() / (3_390_000.0 + 100_000.0);
+            let rate = rates_with(&body, &x, 0.0, Vector3::zeros()).downrange_rad;
+            assert!((rate - expected).abs() < 1e-18, "γ {gamma}: {rate} against {expected}");
+        }
+    }
+
+    /// The wind in body axes at α along body −y (φ = 0).
+    fn wind_at(alpha_rad: f64) -> Vector3<f64> {
+        Vector3::new(alpha_rad.cos(), -alpha_rad.sin(), 0.0)
+    }
+
+    #[test]
+    fn the_restoring_moment_is_m_z10_s_and_grows_as_sin_alpha() {
+        // m_z1 only normalises the paper's amplitudes: a body with m_z1 ≠ m_z10 is restored
+        // by m_z10.
+        let aero = Aero { mz1: -0.0005, mz10: -0.002, ..symmetric_aero() };
+        let body = RigidDynamics::new(&model(aero, 0.0));
+        let v = vehicle();
+        let q_pa = 300.0;
+        for alpha_rad in [1e-3, 0.3, 1.2, 2.5] {
+            let moment = body.aero_moment_n_m(&wind_at(alpha_rad), q_pa);
+            let expected = 0.002 * q_pa * v.reference_area_m2() * v.length_m * alpha_rad.sin();
+            // The wind along −y: the axis turns towards it about −z.
+            assert!(
+                (moment.z + expected).abs() < 1e-12 * expected.abs().max(1.0),
+                "α {alpha_rad}: {moment:?}"
+            );
+            assert_eq!((moment.x, moment.y), (0.0, 0.0), "α {alpha_rad}");
+        }
+        // And the pitch frequency at small α is that of m_z10 (section 4's ω).
+        let omega = aero.precession_frequency_rad_s(q_pa, &v);
+        let restoring_per_rad = -body.aero_moment_n_m(&wind_at(1e-6), q_pa).z / 1e-6;
+        assert!((restoring_per_rad / v.inertia_transverse_kg_m2 / (omega * omega) - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_normal_force_grows_as_alpha_itself_and_rolls_the_body_through_the_offsets() {
+        // With an offset along body y only, the roll moment is ε·L·Δy·N_z and N = C_y1·α·q·S
+        // along the wind's transverse part: at large α the force follows α, not sin α.
+        let aero = Aero { dy: 0.05, ..symmetric_aero() };
+        let m = model(aero, 0.0);
+        let body = RigidDynamics::new(&m);
+        let v = vehicle();
+        let q_pa = 300.0;
+        let offset_y_m = m.epsilon * v.length_m * 0.05;
+        for alpha_rad in [0.3_f64, 1.2, 2.5] {
+            let tilted = Vector3::new(alpha_rad.cos(), 0.0, alpha_rad.sin());
+            let moment = body.aero_moment_n_m(&tilted, q_pa);
+            let normal_z_n = 0.6 * alpha_rad * q_pa * v.reference_area_m2();
+            let expected = offset_y_m * normal_z_n;
+            assert!(
+                (moment.x - expected).abs() < 1e-12 * expected,
+                "α {alpha_rad}: {} against {expected}",
+                moment.x
+            );
+            let with_sin = offset_y_m * 0.6 * alpha_rad.sin() * q_pa * v.reference_area_m2();
+            assert!(
+                (moment.x - with_sin).abs() > 1e-3 * expected,
+                "α {alpha_rad}: indistinguishable from sin α"
+            );
+        }
+    }
+}
