@@ -242,9 +242,10 @@ fn summarize_reads_shards_in_any_order_as_the_whole_campaign() {
     let text = std::fs::read_to_string(dir.path().join("s2.csv")).unwrap();
     let identity = "campaign_scenario,campaign_seed,campaign_runs,campaign_scenario_hash,campaign_name,\
                     campaign_alpha_max_rad,campaign_omega_x_max_rad_s,campaign_dispersed_keys,\
-                    campaign_jets_with_failures";
+                    campaign_jets_with_failures,alpha_envelope_end_rad,alpha_max_last_10s_rad";
     assert!(text.lines().next().unwrap().ends_with(identity));
-    let last_cells = |l: &str| l.rsplitn(10, ',').take(9).collect::<Vec<_>>().join(",");
+    // The identity's nine cells, before the two envelope cells that end every row.
+    let last_cells = |l: &str| l.rsplitn(12, ',').skip(2).take(9).collect::<Vec<_>>().join(",");
     let first = last_cells(text.lines().nth(1).unwrap());
     assert!(
         first.ends_with(",bakry2022-dispersed,9,30") || first.contains(",30,9,bakry2022-dispersed"),

@@ -200,8 +200,13 @@ fn campaign_results_do_not_depend_on_the_workers_laws() {
     let two = std::fs::read(dir.path().join("mc-2.csv")).unwrap();
     assert_eq!(one, two);
     let text = String::from_utf8_lossy(&one);
-    assert!(text.lines().next().unwrap().ends_with("law_name,law_version"));
-    assert!(text.lines().nth(1).unwrap().ends_with("bellman.py,1"));
+    // The law's columns, then the envelope's (added after every earlier column).
+    let header = text.lines().next().unwrap();
+    assert!(
+        header.ends_with("law_name,law_version,alpha_envelope_end_rad,alpha_max_last_10s_rad"),
+        "{header}"
+    );
+    assert!(text.lines().nth(1).unwrap().contains(",bellman.py,1,"));
 }
 
 fn signal_stops_within_a_moment(signal: i32) {

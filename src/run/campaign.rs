@@ -569,6 +569,19 @@ struct RunTable {
 /// The columns after the campaign's of a campaign flown by an external law.
 pub const LAW_COLUMNS: [&str; 2] = ["law_name", "law_version"];
 
+/// The last columns of a campaign's (and a sweep's) rows, added after every earlier column so
+/// that none moves: α's slowly varying amplitude at deploy and |α|'s maximum over the last
+/// 10 s (empty for a run that did not fly).
+pub const ENVELOPE_COLUMNS: [&str; 2] = ["alpha_envelope_end_rad", "alpha_max_last_10s_rad"];
+
+/// The cells of [`ENVELOPE_COLUMNS`] for a run's summary.
+pub fn envelope_cells(summary: Option<&Summary>) -> [String; 2] {
+    match summary {
+        Some(s) => [shortest(s.alpha_envelope_end_rad), shortest(s.alpha_max_last_10s_rad)],
+        None => [String::new(), String::new()],
+    }
+}
+
 /// The columns after the outcomes that name the campaign (see `campaign_report::identity_cells`).
 pub const CAMPAIGN_COLUMNS: [&str; 9] = campaign_report::CAMPAIGN_COLUMNS;
 
@@ -672,6 +685,7 @@ impl RunTable {
         if external_law {
             header.extend(LAW_COLUMNS.iter().map(|s| s.to_string()));
         }
+        header.extend(ENVELOPE_COLUMNS.iter().map(|s| s.to_string()));
         let columns: Vec<(String, ColumnKind)> = header
             .into_iter()
             .map(|name| {
@@ -736,6 +750,7 @@ impl RunTable {
         }
         fields.extend(self.campaign.iter().cloned());
         fields.extend(self.law.iter().flatten().cloned());
+        fields.extend(envelope_cells(r.summary.as_ref()));
         self.out.row(&fields);
     }
 

@@ -208,6 +208,7 @@ fn open_table(paths: &TablePaths, ranges: &[Range]) -> anyhow::Result<Option<Row
         .collect();
     columns.extend(COLUMNS.iter().map(|name| (name.to_string(), super::campaign::column_kind(name))));
     columns.push(("error".into(), ColumnKind::Text));
+    columns.extend(super::campaign::ENVELOPE_COLUMNS.iter().map(|name| (name.to_string(), ColumnKind::Real)));
     RowsOut::create(paths, &columns, &[("descent.descent_version".into(), env!("CARGO_PKG_VERSION").into())])
 }
 
@@ -234,6 +235,7 @@ fn write_row(out: &mut RowsOut, p: &Point) {
             fields.push(e.to_string());
         }
     }
+    fields.extend(super::campaign::envelope_cells(p.outcome.as_ref().ok()));
     out.row(&fields);
 }
 

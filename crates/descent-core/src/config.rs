@@ -126,6 +126,19 @@ pub struct Criteria {
     pub settle_omega_x_rad_s: f64,
     pub deploy_mach_max: Option<f64>,
     pub deploy_dynamic_pressure_max_pa: Option<f64>,
+    /// What the deploy criterion on α reads.
+    pub alpha_measure: AlphaMeasure,
+}
+
+/// What the deploy criterion on α reads (`criteria.alpha_measure`): α at the deploy instant,
+/// one sample of a signal that beats between the coning modes, or the slowly varying
+/// amplitude it beats under.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum AlphaMeasure {
+    #[default]
+    Instant,
+    Envelope,
 }
 
 /// What a scheduled event does.

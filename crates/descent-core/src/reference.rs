@@ -93,6 +93,7 @@ pub fn bakry2022() -> Config {
         settle_omega_x_rad_s: 0.01,
         deploy_mach_max: None,
         deploy_dynamic_pressure_max_pa: None,
+        alpha_measure: crate::config::AlphaMeasure::Instant,
     };
     let bellman = [
         ("control.a_alpha", 4.0),

@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use descent_core::config::AlphaMeasure;
 use descent_core::control::external::FaultPolicy;
 use descent_core::control::{ControlMode, ThrusterMode};
 use descent_core::integrate::Method;
@@ -225,6 +226,8 @@ pub struct RawCriteria {
     pub settle_omega_x_rad_s: f64,
     pub deploy_mach_max: Option<f64>,
     pub deploy_dynamic_pressure_max_pa: Option<f64>,
+    #[serde(default)]
+    pub alpha_measure: AlphaMeasure,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]

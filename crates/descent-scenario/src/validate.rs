@@ -396,6 +396,7 @@ fn check(
         deploy_dynamic_pressure_max_pa: cr
             .deploy_dynamic_pressure_max_pa
             .map(|v| c.positive("criteria", "deploy_dynamic_pressure_max_pa", v)),
+        alpha_measure: cr.alpha_measure,
     };
     let sample_every_ns = {
         c.non_negative("output", "sample_every_s", raw.output.sample_every_s);

@@ -61,6 +61,13 @@ pub trait AttitudeModel: Clone + std::fmt::Debug {
         demand_n_m
     }
 
+    /// The slowly varying amplitude of α at `x`, which α itself beats under (`seen` is what
+    /// the law sees there). The paper's α is already that amplitude (its size, once the
+    /// model's branch is left and α turns negative).
+    fn alpha_envelope_rad(&self, _x: &Self::State, _env: &Environment, seen: &State) -> f64 {
+        seen.alpha_rad.abs()
+    }
+
     /// The real orientation and body rates at `x`, for a model that has them.
     fn body_attitude(&self, _x: &Self::State) -> Option<BodyAttitude> {
         None

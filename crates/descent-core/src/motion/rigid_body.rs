@@ -84,6 +84,12 @@ impl AttitudeModel for RigidBody {
         self.dynamics.gated_transverse_n_m(x, env.precession_rad_s, demand_n_m, self.gate_rad)
     }
 
+    /// |P| + |N|: α beats between ||P| − |N|| and their sum as the two coning modes turn.
+    fn alpha_envelope_rad(&self, x: &RigidState, env: &Environment, _seen: &State) -> f64 {
+        let modes = self.dynamics.modes(x, env.precession_rad_s);
+        modes.nutation_amplitude() + modes.precession_amplitude()
+    }
+
     fn body_attitude(&self, x: &RigidState) -> Option<BodyAttitude> {
         let c = local_attitude(x).quaternion().coords;
         Some(BodyAttitude { local_attitude: [c.w, c.x, c.y, c.z], body_rates_rad_s: x.body_rates_rad_s })

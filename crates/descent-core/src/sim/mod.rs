@@ -209,6 +209,10 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
     pub fn state(&self) -> &State {
         &self.x
     }
+    /// The attitude model's own state (the whole vector it integrates).
+    pub fn model_state(&self) -> &M::State {
+        &self.xm
+    }
     pub fn environment(&self) -> &Environment {
         &self.env
     }
@@ -236,6 +240,11 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
     pub fn counters(&self) -> Counters {
         self.counters
     }
+    /// The slowly varying amplitude of α now (see [`AttitudeModel::alpha_envelope_rad`]).
+    pub fn alpha_envelope_rad(&self) -> f64 {
+        self.motion.alpha_envelope_rad(&self.xm, &self.env, &self.x)
+    }
+
     pub fn stats(&self) -> &Stats {
         &self.stats
     }
@@ -749,6 +758,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         s.k_omega.update(t, env.k_omega);
         s.alpha.update(t, self.x.alpha_rad);
         s.omega_x.update(t, self.x.roll_rate_rad_s);
+        s.alpha_recent.update(t, self.x.alpha_rad.abs());
         if s.k_alpha_bound_exceeded_ns.is_none() && env.k_alpha > self.scenario.config().k_alpha_bound {
             self.report_k_alpha_bound(observer);
         }

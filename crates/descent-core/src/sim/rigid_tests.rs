@@ -4,6 +4,7 @@
 
 use super::*;
 use crate::config::Config;
+use crate::model::RigidDynamics;
 use crate::motion::{AttitudeModelKind, Paper, RigidBody};
 use crate::reference;
 
@@ -119,4 +120,51 @@ fn a_rigid_body_journal_replays_bit_identically() {
     replay.run(&mut replayed);
     assert_eq!(replayed.samples, original.samples);
     assert_eq!(replayed.firings, original.firings);
+}
+
+/// The summary's envelope metrics: the rigid body's α at deploy is one sample of a beating
+/// signal; its envelope is |P| + |N| there and the last 10 s hold a larger |α| than the end.
+#[test]
+fn the_summary_reads_alpha_s_envelope_and_its_recent_maximum() {
+    let (sim, memory) = fly::<RigidBody>(rigid("bakry2022", |_| {}));
+    let s = sim.summary();
+    let modes =
+        RigidDynamics::new(&sim.physics().model).modes(sim.model_state(), sim.environment().precession_rad_s);
+    assert_eq!(s.alpha_envelope_end_rad, modes.nutation_amplitude() + modes.precession_amplitude());
+    let end_ns = sim.t_ns();
+    let sampled_max = memory
+        .samples
+        .iter()
+        .filter(|x| x.t_ns >= end_ns - 10_000_000_000)
+        .map(|x| x.state.alpha_rad.abs())
+        .fold(0.0, f64::max);
+    // Every step counts, not only the samples: at least the samples' maximum, and the end.
+    assert!(s.alpha_max_last_10s_rad >= sampled_max && s.alpha_max_last_10s_rad >= s.alpha_end_rad.abs());
+    assert!(
+        s.alpha_max_last_10s_rad < sampled_max * 1.01,
+        "{} against {sampled_max}",
+        s.alpha_max_last_10s_rad
+    );
+    assert!(s.alpha_end_rad < 0.9 * s.alpha_envelope_end_rad, "{s:?}");
+}
+
+/// `criteria.alpha_measure = "envelope"` makes the deploy criterion read the envelope; the
+/// default reads the instant, and the rest of the summary does not change.
+#[test]
+fn the_deploy_criterion_reads_the_measure_the_scenario_names() {
+    use crate::config::AlphaMeasure;
+    let limit = |alpha_max_rad: f64, measure: AlphaMeasure| {
+        let (sim, _) = fly::<RigidBody>(rigid("bakry2022", |c| {
+            c.criteria.alpha_max_rad = alpha_max_rad;
+            c.criteria.alpha_measure = measure;
+        }));
+        sim.summary()
+    };
+    let instant = limit(0.046, AlphaMeasure::Instant);
+    let envelope = limit(0.046, AlphaMeasure::Envelope);
+    assert!(instant.alpha_end_rad < 0.046 && instant.alpha_envelope_end_rad > 0.046, "{instant:?}");
+    assert_eq!((instant.criteria[0].name, instant.criteria_met), ("|alpha| rad", true));
+    assert_eq!((envelope.criteria[0].name, envelope.criteria_met), ("alpha envelope rad", false));
+    assert_eq!(envelope.criteria[0].value, instant.alpha_envelope_end_rad);
+    assert_eq!(envelope.alpha_end_rad, instant.alpha_end_rad);
 }

@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use super::end::{EndReason, RunEnd};
 use super::{Sim, Status};
-use crate::config::Reconfigurable;
+use crate::config::{AlphaMeasure, Reconfigurable};
 use crate::control::{ControlMode, JetId, ThrusterMode};
 use crate::integrate::seconds;
 use crate::motion::AttitudeModel;
@@ -90,6 +90,10 @@ pub struct Summary {
     pub criteria_met: bool,
     pub criteria: Vec<Criterion>,
     pub warnings: Vec<String>,
+    /// The slowly varying amplitude of α at the end (α itself on the paper model).
+    pub alpha_envelope_end_rad: f64,
+    /// |α|'s largest value over the last 10 s of the flight, every step and the end included.
+    pub alpha_max_last_10s_rad: f64,
 }
 
 fn at_s(t: Option<i64>) -> Option<f64> {
@@ -180,6 +184,8 @@ impl Summary {
             criteria_met,
             criteria,
             warnings: Vec::new(),
+            alpha_envelope_end_rad: sim.alpha_envelope_rad(),
+            alpha_max_last_10s_rad: stats.alpha_recent.max(),
         };
         summary.warnings = warnings_of(&summary, at_parachute);
         summary
@@ -189,10 +195,13 @@ impl Summary {
 fn criteria_of<M: AttitudeModel, S: Reconfigurable>(sim: &Sim<M, S>, mach_end: f64) -> Vec<Criterion> {
     let c = &sim.config().criteria;
     let x = sim.state();
-    let mut list = vec![
-        Criterion::at_most("|alpha| rad", x.alpha_rad, c.alpha_max_rad),
-        Criterion::at_most("|omega_x| rad/s", x.roll_rate_rad_s, c.omega_x_max_rad_s),
-    ];
+    let alpha = match c.alpha_measure {
+        AlphaMeasure::Instant => Criterion::at_most("|alpha| rad", x.alpha_rad, c.alpha_max_rad),
+        AlphaMeasure::Envelope => {
+            Criterion::at_most("alpha envelope rad", sim.alpha_envelope_rad(), c.alpha_max_rad)
+        }
+    };
+    let mut list = vec![alpha, Criterion::at_most("|omega_x| rad/s", x.roll_rate_rad_s, c.omega_x_max_rad_s)];
     if let Some(limit) = c.deploy_mach_max {
         list.push(Criterion::at_most("Mach", mach_end, limit));
     }

@@ -63,6 +63,11 @@ impl fmt::Display for Summary {
         }
         writeln!(
             f,
+            "  envelope       alpha {:.5} rad (slowly varying amplitude at the end), max |alpha| {:.5} rad over the last 10 s",
+            s.alpha_envelope_end_rad, s.alpha_max_last_10s_rad
+        )?;
+        writeln!(
+            f,
             "  convergence    alpha first below threshold {}, settled {}; omega_x first below {}, settled {}",
             time(s.alpha_first_below_s),
             time(s.alpha_settle_s),

@@ -517,3 +517,24 @@ mod terms {
         }
     }
 }
+
+#[test]
+fn alpha_beats_between_the_difference_and_the_sum_of_the_mode_amplitudes() {
+    let body = RigidDynamics::new(&model(symmetric_aero(), 0.0));
+    let (omega_x, omega) = (1.0, 0.5);
+    let x0 = coning_start(0.02, omega_x, 0.0);
+    let start = body.modes(&x0, omega);
+    let (n, p) = (start.nutation_amplitude(), start.precession_amplitude());
+    let (mut low, mut high) = (f64::INFINITY, 0.0_f64);
+    fly_frozen(&body, pressure_for(omega), x0, 60_000, |x| {
+        let alpha = RigidDynamics::view(x, 0.0).alpha_rad;
+        (low, high) = (low.min(alpha), high.max(alpha));
+    });
+    // Small angles: α ≈ |ξ|, and ξ = P + N with the two turning at different rates.
+    assert!((high - (n + p)).abs() < 0.005 * (n + p), "α up to {high}, |P| + |N| = {}", n + p);
+    assert!(
+        (low - (p - n).abs()).abs() < 0.005 * (n + p),
+        "α down to {low}, ||P| − |N|| = {}",
+        (p - n).abs()
+    );
+}
