@@ -126,7 +126,11 @@ pub fn bakry2022() -> Config {
             roll: JetPair { thrust_n: 10.0, arm_m: 1.25 },
             transverse: JetPair { thrust_n: 2.0, arm_m: 1.0 },
         },
-        attitude: AttitudeConfig { model: AttitudeModelKind::Paper, transverse_gate_rad: 0.5 },
+        attitude: AttitudeConfig {
+            model: AttitudeModelKind::Paper,
+            transverse_gate_rad: 0.5,
+            entry_modes: crate::motion::EntryModes::Precession,
+        },
         integrator: IntegratorConfig {
             method: Method::Fixed,
             step_ns: ticks(0.001),

@@ -507,6 +507,30 @@ mod tests {
         Dispersions::parse(&scenario).map_err(|e| DispersionError(e.to_string()))
     }
 
+    /// A key with a default that the file leaves out still has a nominal value to spread
+    /// around; the entry's mode keys are dispersible where the mode reads them.
+    #[test]
+    fn keys_left_at_their_default_can_be_dispersed() {
+        let spec = "entry.nutation_fraction = { uniform = { min = 0.0, max = 1.0 } }\n\
+                    entry.mode_phase_rad = { normal = { sigma = 0.5 } }";
+        let text = crate::builtin::scenario("bakry2022")
+            .unwrap()
+            .text
+            .replace("[entry]\n", "[entry]\nattitude_mode = \"mixed\"\n");
+        assert!(text.contains("attitude_mode = \"mixed\""));
+        let text = format!("{text}\n[dispersions]\n{spec}\n");
+        let source = super::super::Source { origin: super::super::Origin::Builtin("bakry2022"), text };
+        let d = Dispersions::parse(&crate::from_source(source, &[]).unwrap()).unwrap();
+        assert_eq!(d.keys["entry.nutation_fraction"], Spread::Uniform { min: 0.0, max: 1.0 });
+        assert_eq!(
+            d.keys["entry.mode_phase_rad"],
+            Spread::Normal { mean: 0.0, sigma: 0.5, min: None, max: None }
+        );
+        // Where the mode does not read them, a draw of theirs is refused at load.
+        let refused = scenario_with(spec).expect_err("the precession entry reads no fraction");
+        assert!(refused.to_string().contains("attitude_mode = \"mixed\""), "{refused}");
+    }
+
     #[test]
     fn nested_and_dotted_keys_are_read() {
         let d = parse(

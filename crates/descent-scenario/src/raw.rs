@@ -115,6 +115,26 @@ pub struct RawEntry {
     pub alpha_rad: f64,
     pub phase_rad: f64,
     pub roll_rate_rad_s: f64,
+    /// Which coning modes carry α at entry (a body's; the paper model reads none of these).
+    #[serde(default)]
+    pub attitude_mode: EntryAttitudeMode,
+    #[serde(default = "default_nutation_fraction")]
+    pub nutation_fraction: f64,
+    #[serde(default)]
+    pub mode_phase_rad: f64,
+}
+
+fn default_nutation_fraction() -> f64 {
+    0.5
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum EntryAttitudeMode {
+    #[default]
+    Precession,
+    Nutation,
+    Mixed,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]

@@ -151,7 +151,11 @@ pub fn raw_value(scenario: &Scenario, path: &KeyPath) -> Option<toml::Value> {
     if let Some(value) = doc::get(&scenario.doc, path) {
         return Some(value.clone());
     }
-    let raw: super::raw::RawScenario = toml::Value::Table(scenario.doc.clone()).try_into().ok()?;
+    // The laws' keys are not the raw scenario's (the laws read them): without them, the
+    // document reads back with every default filled in.
+    let mut fixed = scenario.doc.clone();
+    super::laws::strip(&mut fixed);
+    let raw: super::raw::RawScenario = toml::Value::Table(fixed).try_into().ok()?;
     let full = toml::Value::try_from(&raw).ok()?;
     doc::get(full.as_table()?, path).cloned()
 }

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use super::checker::Checker;
 use super::doc;
 use super::error::{NotAllowed, TableReadError, cap_echo};
-use super::raw::{AtmosphereModel, EventKind, RawScenario, RawVehicle};
+use super::raw::{AtmosphereModel, EntryAttitudeMode, EventKind, RawScenario, RawVehicle};
 use super::{ExternalLawKeys, Location, Override, Problem, Scenario, ScenarioError, Source};
 use descent_core::config::{Config, Criteria, EndConfig, Event, EventAction};
 use descent_core::config::{KeyPath, Segment};
@@ -16,6 +16,7 @@ use descent_core::integrate::{IntegratorConfig, StepControl, Tolerance, ticks};
 use descent_core::model::atmosphere::GLENN_CEILING_M;
 use descent_core::model::{Aero, Atmosphere, AtmosphereTable, Model, Planet, State, Vehicle};
 use descent_core::motion::AttitudeConfig;
+use descent_core::motion::EntryModes;
 
 /// Building and changing a scenario: every way goes through the same checks.
 impl Scenario {
@@ -384,7 +385,7 @@ fn check(
         );
     }
 
-    let attitude = check_attitude(raw, c);
+    let attitude = check_attitude(raw, &doc, c);
     let integrator = check_integrator(raw, c);
     let cr = &raw.criteria;
     let criteria = Criteria {
@@ -479,7 +480,7 @@ fn without_events(mut doc: toml::Table) -> toml::Table {
 
 /// `[attitude]`: the gate is a half-width in (0, π/2] (at π/2 the jets fire whatever the
 /// direction), docs/model.md section 13.
-fn check_attitude(raw: &RawScenario, c: &mut Checker) -> AttitudeConfig {
+fn check_attitude(raw: &RawScenario, doc: &toml::Table, c: &mut Checker) -> AttitudeConfig {
     let a = &raw.attitude;
     let transverse_gate_rad = c.require(
         "attitude",
@@ -488,7 +489,47 @@ fn check_attitude(raw: &RawScenario, c: &mut Checker) -> AttitudeConfig {
         a.transverse_gate_rad > 0.0 && a.transverse_gate_rad <= std::f64::consts::FRAC_PI_2,
         "within (0, π/2]",
     );
-    AttitudeConfig { model: a.model, transverse_gate_rad }
+    AttitudeConfig { model: a.model, transverse_gate_rad, entry_modes: check_entry_modes(raw, doc, c) }
+}
+
+/// `entry.attitude_mode` with its keys: `nutation_fraction` (in [0, 1]) and `mode_phase_rad`
+/// are read by `mixed` only, and may not split α into two modes that cancel at entry. Both
+/// have defaults (so that a dispersion has a nominal value to spread around); the document
+/// tells whether the file gave them.
+fn check_entry_modes(raw: &RawScenario, doc: &toml::Table, c: &mut Checker) -> EntryModes {
+    let e = &raw.entry;
+    if e.attitude_mode != EntryAttitudeMode::Mixed {
+        for name in ["entry.nutation_fraction", "entry.mode_phase_rad"] {
+            if doc::get(doc, &key(name)).is_some() {
+                c.problem(&key(name), "is read only with entry.attitude_mode = \"mixed\"");
+            }
+        }
+    }
+    match e.attitude_mode {
+        EntryAttitudeMode::Precession => EntryModes::Precession,
+        EntryAttitudeMode::Nutation => EntryModes::Split { nutation_fraction: 1.0, mode_phase_rad: 0.0 },
+        EntryAttitudeMode::Mixed => {
+            let fraction = e.nutation_fraction;
+            let nutation_fraction = c.require(
+                "entry",
+                "nutation_fraction",
+                fraction,
+                (0.0..=1.0).contains(&fraction),
+                "within [0, 1]",
+            );
+            let mode_phase_rad = c.finite("entry", "mode_phase_rad", e.mode_phase_rad);
+            // |f·e^{iδ} + 1 − f| = 0: the modes would cancel, and no tilt could be split so.
+            let (sin, cos) = mode_phase_rad.sin_cos();
+            let sum = (nutation_fraction * cos + 1.0 - nutation_fraction).hypot(nutation_fraction * sin);
+            if nutation_fraction.is_finite() && mode_phase_rad.is_finite() && sum < 1e-6 {
+                c.problem(
+                    &key("entry.mode_phase_rad"),
+                    "two modes of equal amplitude in opposite phase cancel: no α at entry is split so",
+                );
+            }
+            EntryModes::Split { nutation_fraction, mode_phase_rad }
+        }
+    }
 }
 
 fn check_atmosphere(
@@ -723,5 +764,61 @@ mod tests {
             let keys: Vec<&str> = error.problems().iter().map(|p| p.key.as_str()).collect();
             assert_eq!(keys, [key], "{set}: {error}");
         }
+    }
+
+    #[test]
+    fn the_entry_modes_are_read_with_their_keys_and_checked() {
+        use descent_core::motion::EntryModes;
+        let modes = |sets: &[&str]| load_with(sets).map(|s| s.config.attitude.entry_modes);
+        assert_eq!(modes(&[]).unwrap(), EntryModes::Precession);
+        assert_eq!(
+            modes(&["entry.attitude_mode=\"nutation\""]).unwrap(),
+            EntryModes::Split { nutation_fraction: 1.0, mode_phase_rad: 0.0 }
+        );
+        assert_eq!(
+            modes(&[
+                "entry.attitude_mode=\"mixed\"",
+                "entry.nutation_fraction=0.3",
+                "entry.mode_phase_rad=1.5"
+            ])
+            .unwrap(),
+            EntryModes::Split { nutation_fraction: 0.3, mode_phase_rad: 1.5 }
+        );
+        assert_eq!(
+            modes(&["entry.attitude_mode=\"mixed\""]).unwrap(),
+            EntryModes::Split { nutation_fraction: 0.5, mode_phase_rad: 0.0 }
+        );
+        for (sets, key, words) in [
+            (
+                &["entry.nutation_fraction=0.3"][..],
+                "entry.nutation_fraction",
+                "only with entry.attitude_mode",
+            ),
+            (
+                &["entry.attitude_mode=\"nutation\"", "entry.mode_phase_rad=1"][..],
+                "entry.mode_phase_rad",
+                "only with",
+            ),
+            (
+                &["entry.attitude_mode=\"mixed\"", "entry.nutation_fraction=1.5"][..],
+                "entry.nutation_fraction",
+                "within [0, 1]",
+            ),
+            (
+                &[
+                    "entry.attitude_mode=\"mixed\"",
+                    "entry.nutation_fraction=0.5",
+                    "entry.mode_phase_rad=3.141592653589793",
+                ][..],
+                "entry.mode_phase_rad",
+                "cancel",
+            ),
+        ] {
+            let (got_key, message) = refusal(sets);
+            assert_eq!(got_key, key, "{sets:?}");
+            assert!(message.contains(words), "{sets:?}: {message}");
+        }
+        let error = load_with(&["entry.attitude_mode=\"spiral\""]).expect_err("an unknown mode");
+        assert!(error.to_string().contains("precession"), "{error}");
     }
 }

@@ -275,10 +275,8 @@ impl RigidDynamics {
         let axis_rate = omega.cross(&axis);
         let xi = (axis.dot(&y_axis), axis.dot(&z_axis));
         let xi_rate = (axis_rate.dot(&y_axis), axis_rate.dot(&z_axis));
-        let ratio = self.inertia_axial_kg_m2 / self.inertia_transverse_kg_m2;
-        let half_gyro = 0.5 * ratio * x.body_rates_rad_s[0];
-        let omega_alpha = half_gyro.hypot(precession_rad_s);
-        let (lambda_plus, lambda_minus) = (half_gyro + omega_alpha, half_gyro - omega_alpha);
+        let (lambda_plus, lambda_minus, omega_alpha) =
+            self.mode_frequencies(x.body_rates_rad_s[0], precession_rad_s);
         // ξ = P + N with P ∝ e^{iλ₊t}, N ∝ e^{iλ₋t}:
         // P = (ξ' − iλ₋ξ)/(2iω_α), N = (iλ₊ξ − ξ')/(2iω_α); dividing by i turns (a, b) into (b, −a).
         let scale = if omega_alpha > 0.0 { 0.5 / omega_alpha } else { 0.0 };
@@ -287,6 +285,56 @@ impl RigidDynamics {
         let nutation = (scale * p.1, -scale * p.0);
         let precession = (scale * n.1, -scale * n.0);
         Modes { nutation, precession, omega_alpha_rad_s: omega_alpha, y_axis, z_axis }
+    }
+
+    /// `x` (the body at entry, not turning) given the transverse rates that split its tilt
+    /// ξ between the coning modes: ξ = P + N with |P|/(|P| + |N|) = `nutation_fraction`, P
+    /// (the nutation mode, λ₊) `mode_phase_rad` ahead of N (the precession mode, λ₋), so
+    /// that ξ' = i·(λ₊·P + λ₋·N); α, its phase and the roll rate stay as they were.
+    pub fn in_modes(
+        &self,
+        x: &RigidState,
+        precession_rad_s: f64,
+        nutation_fraction: f64,
+        mode_phase_rad: f64,
+    ) -> RigidState {
+        let (lambda_plus, lambda_minus, _) = self.mode_frequencies(x.body_rates_rad_s[0], precession_rad_s);
+        let rotation = x.rotation();
+        let (sin, cos) = (x.flight_path_rad - x.downrange_rad).sin_cos();
+        let (y_axis, z_axis) = (Vector3::y(), Vector3::new(-sin, 0.0, cos));
+        let axis = rotation * Vector3::x();
+        let xi = (axis.dot(&y_axis), axis.dot(&z_axis));
+        // ξ = (f·e^{iδ} + 1 − f)·u: u = ξ / w, P = f·e^{iδ}·u, N = (1 − f)·u.
+        let f = nutation_fraction;
+        let (phase_sin, phase_cos) = mode_phase_rad.sin_cos();
+        let w = (f * phase_cos + 1.0 - f, f * phase_sin);
+        let w_norm_sq = w.0 * w.0 + w.1 * w.1;
+        let u = ((xi.0 * w.0 + xi.1 * w.1) / w_norm_sq, (xi.1 * w.0 - xi.0 * w.1) / w_norm_sq);
+        let p = (f * (phase_cos * u.0 - phase_sin * u.1), f * (phase_sin * u.0 + phase_cos * u.1));
+        let n = ((1.0 - f) * u.0, (1.0 - f) * u.1);
+        // i·(a, b) = (−b, a).
+        let rate = (lambda_plus * p.0 + lambda_minus * n.0, lambda_plus * p.1 + lambda_minus * n.1);
+        let xi_rate = (-rate.1, rate.0);
+        // The axis's rate has those components across the velocity, and the one along the
+        // velocity that keeps it perpendicular to the axis (α < π/2: the axis has a part along
+        // the velocity to take it).
+        let velocity = x.velocity_direction();
+        let across = xi_rate.0 * y_axis + xi_rate.1 * z_axis;
+        let along = axis.dot(&velocity);
+        let axis_rate =
+            if along.abs() > 1e-9 { across - velocity * (axis.dot(&across) / along) } else { across };
+        let omega = x.body_rates_rad_s[0] * axis + axis.cross(&axis_rate);
+        let body = rotation.inverse_transform_vector(&omega);
+        RigidState { body_rates_rad_s: [body.x, body.y, body.z], ..*x }
+    }
+
+    /// The coning modes' frequencies λ± = ν ± ω_α, ω_α = √(ν² + ω²), ν = ½·(I_x/I)·ω_x:
+    /// (λ₊, λ₋, ω_α).
+    fn mode_frequencies(&self, roll_rate_rad_s: f64, precession_rad_s: f64) -> (f64, f64, f64) {
+        let ratio = self.inertia_axial_kg_m2 / self.inertia_transverse_kg_m2;
+        let half_gyro = 0.5 * ratio * roll_rate_rad_s;
+        let omega_alpha = half_gyro.hypot(precession_rad_s);
+        (half_gyro + omega_alpha, half_gyro - omega_alpha, omega_alpha)
     }
 
     /// The transverse jets' signed torque demand after the phase gate: `demand_n_m` (the

@@ -29,8 +29,9 @@ pub trait AttitudeModel: Clone + std::fmt::Debug {
     /// again after a `set` changes a coefficient).
     fn new(model: &Model, attitude: &AttitudeConfig) -> Self;
 
-    /// The state at entry, from the scenario's entry state (V, γ, H, α, θ, ω_x).
-    fn entry_state(&self, entry: &State) -> Self::State;
+    /// The state at entry, from the scenario's entry state (V, γ, H, α, θ, ω_x), in the
+    /// environment `model` gives there.
+    fn entry_state(&self, model: &Model, entry: &State) -> Self::State;
 
     /// The altitude at `x` (the end of the flight is located on it).
     fn altitude_m(x: &Self::State) -> f64;
@@ -89,6 +90,21 @@ pub struct AttitudeConfig {
     pub model: AttitudeModelKind,
     /// Half-width of the window in which the transverse jets may fire (rigid body only).
     pub transverse_gate_rad: f64,
+    /// How a body's transverse rates at entry split α's motion between the coning modes
+    /// (`entry.attitude_mode`; the paper model reads none of it).
+    pub entry_modes: EntryModes,
+}
+
+/// `entry.attitude_mode` and its keys: which coning modes carry α at entry.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum EntryModes {
+    /// The body enters without transverse rates (the entry every scenario had before the
+    /// choice existed): at the low dynamic pressure of entry, the slow precession mode.
+    #[default]
+    Precession,
+    /// Both modes, the fast nutation one carrying `nutation_fraction` of α's amplitude, its
+    /// phase `mode_phase_rad` ahead of the precession mode's (pure nutation: 1 and 0).
+    Split { nutation_fraction: f64, mode_phase_rad: f64 },
 }
 
 /// The orientation and body rates a sample carries when a model with a body flies.

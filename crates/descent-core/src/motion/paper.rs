@@ -18,7 +18,7 @@ impl AttitudeModel for Paper {
         Paper
     }
 
-    fn entry_state(&self, entry: &State) -> State {
+    fn entry_state(&self, _model: &Model, entry: &State) -> State {
         *entry
     }
 

@@ -6,7 +6,7 @@
 
 use nalgebra::Vector3;
 
-use super::{AttitudeConfig, AttitudeModel, BodyAttitude, ControlAt, Physics};
+use super::{AttitudeConfig, AttitudeModel, BodyAttitude, ControlAt, EntryModes, Physics};
 use crate::control::{ThrusterMode, Torque};
 use crate::model::rigid_body::local_attitude;
 use crate::model::{Environment, Model, RigidDynamics, RigidState, State};
@@ -16,6 +16,7 @@ use crate::model::{Environment, Model, RigidDynamics, RigidState, State};
 pub struct RigidBody {
     dynamics: RigidDynamics,
     gate_rad: f64,
+    entry_modes: EntryModes,
 }
 
 impl RigidBody {
@@ -32,11 +33,22 @@ impl AttitudeModel for RigidBody {
     type State = RigidState;
 
     fn new(model: &Model, attitude: &AttitudeConfig) -> Self {
-        Self { dynamics: RigidDynamics::new(model), gate_rad: attitude.transverse_gate_rad }
+        Self {
+            dynamics: RigidDynamics::new(model),
+            gate_rad: attitude.transverse_gate_rad,
+            entry_modes: attitude.entry_modes,
+        }
     }
 
-    fn entry_state(&self, entry: &State) -> RigidState {
-        RigidState::at_entry(entry)
+    fn entry_state(&self, model: &Model, entry: &State) -> RigidState {
+        let at_rest = RigidState::at_entry(entry);
+        match self.entry_modes {
+            EntryModes::Precession => at_rest,
+            EntryModes::Split { nutation_fraction, mode_phase_rad } => {
+                let precession_rad_s = model.environment(entry).precession_rad_s;
+                self.dynamics.in_modes(&at_rest, precession_rad_s, nutation_fraction, mode_phase_rad)
+            }
+        }
     }
 
     #[inline]

@@ -15,7 +15,10 @@ use crate::motion::{AttitudeModelKind, Physics};
 
 macro_rules! any_sim {
     ($($variant:ident => $model:path),+ $(,)?) => {
-        /// A flight of the attitude model its scenario names.
+        /// A flight of the attitude model its scenario names. Its variants differ in size by
+        /// their models' state vectors; there is one per flight and the step loop runs inside
+        /// the variant, so a box would only add an indirection.
+        #[allow(clippy::large_enum_variant)]
         pub enum AnySim<S: Reconfigurable> {
             $($variant(Sim<$model, S>)),+
         }

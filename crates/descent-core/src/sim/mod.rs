@@ -149,7 +149,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         let decay_rate_limit_rad_s = Self::compute_decay_rate_limit(&physics);
         let averaged_decay_per_s = Self::compute_averaged_decay(&physics);
         let motion = M::new(&config.model, &config.attitude);
-        let xm = motion.entry_state(&config.entry);
+        let xm = motion.entry_state(&physics.model, &config.entry);
         let x = motion.view(&xm, &config.entry);
         let env = motion.environment(&physics.model, &xm);
         let stats = Stats {

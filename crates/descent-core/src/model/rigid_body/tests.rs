@@ -538,3 +538,52 @@ fn alpha_beats_between_the_difference_and_the_sum_of_the_mode_amplitudes() {
         (p - n).abs()
     );
 }
+
+/// The relative phase of P against N, in (−π, π].
+fn mode_phase(m: &Modes) -> f64 {
+    let (p, n) = (m.nutation, m.precession);
+    // arg(P/N) = arg(P·conj(N)).
+    (p.1 * n.0 - p.0 * n.1).atan2(p.0 * n.0 + p.1 * n.1)
+}
+
+#[test]
+fn an_entry_split_between_the_modes_has_the_fraction_and_phase_it_was_given() {
+    let body = RigidDynamics::new(&model(symmetric_aero(), 0.0));
+    let omega = 0.3;
+    let at_rest = RigidState::at_entry(&entry(0.2, 0.24));
+    for (fraction, phase) in [(0.25, 0.0), (0.5, 1.0), (0.8, -2.5), (1.0, 0.0)] {
+        let x = body.in_modes(&at_rest, omega, fraction, phase);
+        let modes = body.modes(&x, omega);
+        let (p, n) = (modes.nutation_amplitude(), modes.precession_amplitude());
+        assert!((p / (p + n) - fraction).abs() < 1e-12, "{fraction}: |P| {p}, |N| {n}");
+        if fraction < 1.0 {
+            assert!((mode_phase(&modes) - phase).abs() < 1e-12, "{phase}: {}", mode_phase(&modes));
+        }
+        // α, its phase and the roll rate are the entry's: only the transverse rates changed.
+        let (seen, rest) = (RigidDynamics::view(&x, 0.0), RigidDynamics::view(&at_rest, 0.0));
+        assert_eq!(
+            (seen.alpha_rad, seen.phase_rad, x.attitude),
+            (rest.alpha_rad, rest.phase_rad, at_rest.attitude)
+        );
+        assert!((x.body_rates_rad_s[0] - 0.24).abs() < 1e-15, "{:?}", x.body_rates_rad_s);
+    }
+}
+
+#[test]
+fn a_body_entering_in_pure_nutation_cones_at_constant_alpha_at_the_fast_frequency() {
+    let body = RigidDynamics::new(&model(symmetric_aero(), 0.0));
+    let (omega_x, omega) = (1.0, 0.5);
+    let (plus, _, _) = lambdas(omega_x, omega);
+    let x0 = body.in_modes(&coning_start(0.01, omega_x, 0.0), omega, 1.0, 0.0);
+    let mut turn = Turn::new();
+    turn.add(complex_angle(&x0));
+    let (mut low, mut high) = (f64::INFINITY, 0.0_f64);
+    fly_frozen(&body, pressure_for(omega), x0, 30_000, |x| {
+        turn.add(complex_angle(x));
+        let alpha = RigidDynamics::view(x, 0.0).alpha_rad;
+        (low, high) = (low.min(alpha), high.max(alpha));
+    });
+    assert!(high - low < 1e-3 * high, "α swung between {low} and {high}");
+    let rate = turn.total_rad / 30.0;
+    assert!((rate - plus).abs() < 0.01 * plus, "coning at {rate} rad/s, λ₊ = {plus}");
+}
