@@ -42,34 +42,51 @@ impl Peak {
 }
 
 /// The largest value over a trailing window of the flight, exact over every update: a
-/// monotone queue (each update pops what it outgrows, amortised O(1); it holds at most the
-/// updates of one window).
+/// monotone queue (each update drops the kept values it outgrows, amortised O(1); it holds at
+/// most the updates of one window, all of them only while the value falls). Kept in a `Vec`
+/// read from `head`, compacted now and then: cheaper per step than a `VecDeque`'s ring.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct TrailingMax {
     window_ns: i64,
-    /// (t, value) with values strictly falling from front to back.
-    kept: std::collections::VecDeque<(i64, f64)>,
+    /// (t, value) from `head` on, values strictly falling towards the back.
+    kept: Vec<(i64, f64)>,
+    head: usize,
 }
 
 impl TrailingMax {
     pub fn new(window_ns: i64) -> Self {
-        Self { window_ns, kept: std::collections::VecDeque::new() }
+        Self { window_ns, kept: Vec::new(), head: 0 }
     }
 
     #[inline]
     pub fn update(&mut self, t_ns: i64, value: f64) {
-        while self.kept.back().is_some_and(|&(_, kept)| kept <= value) {
-            self.kept.pop_back();
+        while self.kept.len() > self.head && self.kept[self.kept.len() - 1].1 <= value {
+            self.kept.pop();
         }
-        self.kept.push_back((t_ns, value));
-        while self.kept.front().is_some_and(|&(t, _)| t < t_ns - self.window_ns) {
-            self.kept.pop_front();
+        self.kept.push((t_ns, value));
+        while self.kept[self.head].0 < t_ns - self.window_ns {
+            self.head += 1;
         }
+        if self.head >= 4096 && self.head * 2 >= self.kept.len() {
+            self.compact();
+        }
+    }
+
+    /// Drops what fell out of the window (rarely: every few thousand updates at most).
+    #[cold]
+    fn compact(&mut self) {
+        self.kept.drain(..self.head);
+        self.head = 0;
     }
 
     /// The largest value over [t − window, t], t the last update (NaN before any).
     pub fn max(&self) -> f64 {
-        self.kept.front().map_or(f64::NAN, |&(_, value)| value)
+        self.kept.get(self.head).map_or(f64::NAN, |&(_, value)| value)
+    }
+
+    /// How many values it keeps now.
+    pub fn kept(&self) -> usize {
+        self.kept.len() - self.head
     }
 }
 
@@ -134,9 +151,36 @@ mod tests {
                     .map(|&(_, v)| v)
                     .fold(f64::NEG_INFINITY, f64::max);
                 prop_assert_eq!(trailing.max(), brute);
-                prop_assert!(trailing.kept.len() <= seen.len());
+                prop_assert!(trailing.kept() <= seen.len());
             }
         }
+    }
+
+    /// Long enough to compact many times: a falling stretch (every value kept), then a
+    /// beating one, checked against the brute force all along.
+    #[test]
+    fn compacting_the_queue_keeps_the_maximum_exact() {
+        let mut trailing = TrailingMax::new(5_000);
+        let values: Vec<(i64, f64)> = (0..40_000_i64)
+            .map(|i| {
+                let t = i as f64;
+                let value = if i < 15_000 { 1.0 - t * 1e-5 } else { (t * 0.003).sin() * (t * 0.0007).cos() };
+                (i, value)
+            })
+            .collect();
+        for (k, &(t_ns, value)) in values.iter().enumerate() {
+            trailing.update(t_ns, value);
+            if k % 997 == 0 || k == values.len() - 1 {
+                let brute = values[..=k]
+                    .iter()
+                    .filter(|&&(t, _)| t >= t_ns - 5_000)
+                    .map(|&(_, v)| v)
+                    .fold(f64::MIN, f64::max);
+                assert_eq!(trailing.max(), brute, "after {k} updates");
+                assert!(trailing.kept() <= 5_001);
+            }
+        }
+        assert!(trailing.kept.len() < 20_000, "compacted: {} stored", trailing.kept.len());
     }
 
     #[test]
