@@ -113,7 +113,7 @@ struct ConsoleFlight {
     replay_expected: Option<Option<Expected>>,
     /// The console's own lines at the top of the log (a restart, the scheduled events),
     /// for a rewind's fresh log too.
-    opening: Vec<String>,
+    opening: Vec<(Level, String)>,
 }
 
 /// A campaign case's drawn values, for the top of the log (its jet faults are among the
@@ -130,10 +130,10 @@ fn drawn_values(scenario: &Scenario) -> Option<String> {
 }
 
 /// A history whose log starts with the console's `opening` lines.
-fn fresh_history(opening: &[String]) -> History {
+fn fresh_history(opening: &[(Level, String)]) -> History {
     let mut history = History::default();
-    for line in opening {
-        history.note(0.0, Level::Info, line.clone());
+    for (level, line) in opening {
+        history.note(0.0, *level, line.clone());
     }
     history
 }
@@ -172,9 +172,16 @@ impl ConsoleFlight {
             None if output.recording.connect.is_some() => "live viewer".to_string(),
             None => "off".to_string(),
         };
-        let mut opening: Vec<String> = first_note.map(str::to_string).into_iter().collect();
-        opening.extend(drawn_values(&scenario));
-        opening.extend(scenario.event_lines(faults).into_iter().map(|line| format!("scheduled: {line}")));
+        let mut lines: Vec<String> = first_note.map(str::to_string).into_iter().collect();
+        lines.extend(drawn_values(&scenario));
+        lines.extend(scenario.event_lines(faults).into_iter().map(|line| format!("scheduled: {line}")));
+        let mut opening: Vec<(Level, String)> = lines.into_iter().map(|line| (Level::Info, line)).collect();
+        // The numerics' warning, as `sim` and `check` give it: the operator sees it first.
+        if let Some(growth) = descent_core::analysis::energy::coning_energy_growth(&scenario.config)
+            && growth.exceeds_limit()
+        {
+            opening.push((Level::Warning, growth.warning()));
+        }
         let history = fresh_history(&opening);
         let mut flight = Flight::new(scenario, history, outputs.recorders)
             .journaled(journal_path, jiff::Timestamp::now().to_string());
