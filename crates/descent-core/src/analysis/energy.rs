@@ -27,8 +27,11 @@ const MAX_TRAJECTORY_STEPS: usize = 2_000_000;
 pub struct EnergyGrowth {
     pub method: Method,
     pub step_s: f64,
-    /// What the flight multiplies the faster coning mode's energy by.
+    /// What the flight multiplies the faster coning mode's energy by (the warning reads it:
+    /// whatever nutation the flight has grows so).
     pub factor: f64,
+    /// The same for the slower (precession) mode, which carries α on the default entry.
+    pub slow_factor: f64,
     /// The largest step of the same method that keeps the factor within the limit.
     pub step_within_limit_s: f64,
     /// The other fixed-step methods that keep it within the limit at the same step.
@@ -68,8 +71,9 @@ pub fn coning_energy_growth(config: &Config) -> Option<EnergyGrowth> {
     }
     let method = config.integrator.method;
     let step_s = seconds(config.integrator.step_ns);
-    let frequencies = coning_frequencies(config);
+    let (frequencies, slow_frequencies) = coning_frequencies(config);
     let factor = flight_factor(method, step_s, &frequencies)?;
+    let slow_factor = flight_factor(method, step_s, &slow_frequencies)?;
     let step_within_limit_s = largest_step_within_limit(method, step_s, &frequencies);
     let methods_within_limit = Method::ALL
         .iter()
@@ -77,25 +81,28 @@ pub fn coning_energy_growth(config: &Config) -> Option<EnergyGrowth> {
         .filter(|&m| m != method && m.step_control() == StepControl::Grid)
         .filter(|&m| flight_factor(m, step_s, &frequencies).is_some_and(|f| f <= ENERGY_FACTOR_LIMIT))
         .collect();
-    Some(EnergyGrowth { method, step_s, factor, step_within_limit_s, methods_within_limit })
+    Some(EnergyGrowth { method, step_s, factor, slow_factor, step_within_limit_s, methods_within_limit })
 }
 
-/// The faster coning mode's frequency |λ₊| = |ν| + √(ν² + ω²) (ν = ½·(I_x/I)·ω_x at the
-/// entry's roll rate, ω the aerodynamic frequency) every [`TRAJECTORY_STEP_S`] along the
-/// trajectory from entry to the end altitude.
-fn coning_frequencies(config: &Config) -> Vec<f64> {
+/// The coning modes' frequencies, the faster |λ₊| = |ν| + √(ν² + ω²) and the slower
+/// √(ν² + ω²) − |ν| (ν = ½·(I_x/I)·ω_x at the entry's roll rate, ω the aerodynamic
+/// frequency), every [`TRAJECTORY_STEP_S`] along the trajectory from entry to the end altitude.
+fn coning_frequencies(config: &Config) -> (Vec<f64>, Vec<f64>) {
     let model = &config.model;
     let half_gyro = (0.5 * model.vehicle.inertia_ratio() * config.entry.roll_rate_rad_s).abs();
     let end_s = seconds(config.end.max_time_ns);
     let mut x = State { ..config.entry };
     let mut frequencies = Vec::new();
+    let mut slow_frequencies = Vec::new();
     while x.altitude_m > config.end_altitude_m()
         && x.velocity_m_s > 0.0
         && (frequencies.len() as f64) * TRAJECTORY_STEP_S < end_s
         && frequencies.len() < MAX_TRAJECTORY_STEPS
     {
         let env = model.environment(&x);
-        frequencies.push(half_gyro + half_gyro.hypot(env.precession_rad_s));
+        let omega_alpha = half_gyro.hypot(env.precession_rad_s);
+        frequencies.push(half_gyro + omega_alpha);
+        slow_frequencies.push(omega_alpha - half_gyro);
         let (dv, dgamma, dh) = trajectory::rates(&x, &env);
         x.velocity_m_s += TRAJECTORY_STEP_S * dv;
         x.flight_path_rad += TRAJECTORY_STEP_S * dgamma;
@@ -104,7 +111,7 @@ fn coning_frequencies(config: &Config) -> Vec<f64> {
             break;
         }
     }
-    frequencies
+    (frequencies, slow_frequencies)
 }
 
 /// exp(Σ ln gain(h·λ)·Δt/h) over the sampled frequencies.
@@ -177,6 +184,8 @@ mod tests {
         let at_remedy =
             coning_energy_growth(&rigid("bakry2022-blunt", Method::Fixed, growth.step_within_limit_s));
         assert!(!at_remedy.unwrap().exceeds_limit());
+        // The slow mode turns more slowly, so its energy grows less.
+        assert!(1.0 < growth.slow_factor && growth.slow_factor < growth.factor, "{growth:?}");
         let warning = growth.warning();
         assert!(
             warning.contains("energy") && warning.contains("rk4") && warning.contains("step_s"),
