@@ -165,10 +165,10 @@ fn describe_coning_energy(out: &mut String, s: &Scenario) {
     };
     let _ = writeln!(
         out,
-        "  coning energy over the flight (uncontrolled trajectory): x{:.4} in the fast mode (limit {}), x{:.4} in the slow",
-        growth.factor,
+        "  coning energy over the flight (uncontrolled trajectory): x{} in the fast mode (limit {}), x{} in the slow",
+        analysis::energy::factor_text(growth.factor),
         analysis::energy::ENERGY_FACTOR_LIMIT,
-        growth.slow_factor
+        analysis::energy::factor_text(growth.slow_factor)
     );
     if growth.exceeds_limit() {
         let _ = writeln!(out, "  warning: {}", growth.warning());

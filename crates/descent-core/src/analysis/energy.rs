@@ -52,15 +52,20 @@ impl EnergyGrowth {
             self.methods_within_limit.iter().map(|m| format!("integrator.method = \"{}\"", m.name())),
         );
         format!(
-            "{} at h = {} s multiplies the coning energy of the body by about {:.3} over this flight \
+            "{} at h = {} s multiplies the coning energy of the body by about {} over this flight \
              (more than {ENERGY_FACTOR_LIMIT}: its α oscillation grows from the numerics alone); \
              {} keeps it within {ENERGY_FACTOR_LIMIT}",
             self.method.label(),
             self.step_s,
-            self.factor,
+            factor_text(self.factor),
             remedies.join(" or ")
         )
     }
+}
+
+/// A factor as a person reads it: 1.0292, 16.1577, or 1.418e68 when it is huge.
+pub fn factor_text(factor: f64) -> String {
+    if factor < 1e4 { format!("{factor:.4}") } else { format!("{factor:.3e}") }
 }
 
 /// The estimate for `config`'s method and step, for a model with a body; `None` for the
