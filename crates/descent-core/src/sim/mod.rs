@@ -813,12 +813,18 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
     }
 
     /// Re-derives the cached decay rates after the law or its parameters changed. A law
-    /// without gains ends the averaged prediction for the rest of the flight.
+    /// without gains suspends the averaged prediction; when a law with gains is back in
+    /// command, the prediction starts again from the state at that instant.
     fn refresh_decay_rates(&mut self) {
         self.decay_rate_limit_rad_s = Self::compute_decay_rate_limit(&self.physics);
         self.averaged_decay_per_s = Self::compute_averaged_decay(&self.physics);
-        if self.averaged_decay_per_s.is_none() {
-            self.averaged = None;
+        match (self.averaged_decay_per_s, &self.averaged) {
+            (None, _) => self.averaged = None,
+            (Some(_), None) => {
+                self.averaged =
+                    Some(Averaged { alpha_rad: self.x.alpha_rad, omega_x_rad_s: self.x.roll_rate_rad_s })
+            }
+            (Some(_), Some(_)) => {}
         }
     }
 

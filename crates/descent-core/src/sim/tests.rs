@@ -231,6 +231,35 @@ fn commands_take_effect_at_the_boundary_and_are_journaled() {
     assert!(sim.apply(Command::Mark { note: "late".into() }, &mut memory).is_err());
 }
 
+/// Cycling the control through a law without gains and back (the console's `c c c … c`):
+/// the averaged prediction is suspended while that law flies and starts again, from the state
+/// at that instant, when a law with gains is back in command.
+#[test]
+fn the_averaged_prediction_resumes_when_a_law_with_gains_is_back() {
+    let mut sim = PaperSim::new(scenario(|_| {}));
+    let mut memory = MemoryRecorder::default();
+    sim.advance_to(ticks(20.0), &mut memory);
+    sim.apply(Command::SetControl(ControlMode::Law(LawKind::Deadband)), &mut memory).unwrap();
+    sim.advance_to(ticks(40.0), &mut memory);
+    assert_eq!(sim.summary().alpha_avg_end_rad, None, "no gains, no prediction");
+    let (t_back, alpha_back) = (sim.t_ns(), sim.state().alpha_rad);
+    sim.apply(Command::SetControl(ControlMode::BELLMAN), &mut memory).unwrap();
+    sim.run(&mut memory);
+    let during = |s: &Sample| s.t_ns > ticks(20.0) && s.t_ns < t_back;
+    assert!(memory.samples.iter().filter(|s| during(s)).all(|s| s.alpha_avg_rad.is_none()));
+    // The sample at the instant itself was drawn before the command.
+    let after: Vec<&Sample> = memory.samples.iter().filter(|s| s.t_ns > t_back).collect();
+    assert!(after.iter().all(|s| s.alpha_avg_rad.is_some()), "the prediction resumes");
+    // From the state when bellman came back: α·(1 − ε·K_α·h)^n at the first sample after it.
+    let (first, lambda) = (after[0], 1.0_f64 - 4e-4 * 200.0 * 1e-3);
+    let steps = ((first.t_ns - t_back) / ticks(1e-3)) as i32;
+    let expected = alpha_back * lambda.powi(steps);
+    let got = first.alpha_avg_rad.unwrap();
+    assert!((got - expected).abs() < 1e-12, "{got} against {expected} ({steps} steps)");
+    let summary = sim.summary();
+    assert!(summary.alpha_avg_end_rad.is_some_and(|a| a < alpha_back), "{summary:?}");
+}
+
 #[test]
 fn a_pulse_as_long_as_the_clock_goes_stays_on_instead_of_wrapping() {
     let mut sim = PaperSim::new(scenario(|c| c.end.max_time_ns = ticks(20.0)));
