@@ -325,7 +325,7 @@ impl App {
         }
     }
 
-    fn finer_or_coarser(&self, finer: bool, sim: &Sim) -> Option<Effect> {
+    fn finer_or_coarser(&mut self, finer: bool, sim: &Sim) -> Option<Effect> {
         let integrator = &sim.config().integrator;
         match integrator.method.step_control() {
             StepControl::ErrorEstimate => {
@@ -336,9 +336,23 @@ impl App {
                 set("integrator.rtol", toml::Value::Float(rtol))
             }
             StepControl::Grid => {
-                let step =
-                    descent_core::integrate::seconds(integrator.step_ns) * if finer { 0.5 } else { 2.0 };
-                set("integrator.step_s", toml::Value::Float(step))
+                // Steps are cut at every control-period start: a step longer than the period
+                // would change nothing but the label, so `]` stops there.
+                let period_ns = sim.config().control.period_ns;
+                if !finer && integrator.step_ns >= period_ns {
+                    let period_s = descent_core::integrate::seconds(period_ns);
+                    self.say(format!(
+                        "h = {period_s} s is the control period: steps are cut there, a longer h changes nothing"
+                    ));
+                    return None;
+                }
+                let step_ns =
+                    if finer { integrator.step_ns / 2 } else { (integrator.step_ns * 2).min(period_ns) };
+                if step_ns < 1 {
+                    self.say("h = 1 ns is the clock's tick: no finer step");
+                    return None;
+                }
+                set("integrator.step_s", toml::Value::Float(descent_core::integrate::seconds(step_ns)))
             }
         }
     }
@@ -455,6 +469,26 @@ mod tests {
         assert_eq!(app.update(Action::TogglePause, &sim), Some(Effect::Pause));
         assert_eq!(app.update(Action::Step, &sim), Some(Effect::StepOnce));
         assert_eq!(app.update(Action::TogglePause, &sim), Some(Effect::Resume));
+    }
+
+    /// `]` doubles h up to the control period (0.25 s), where steps are cut anyway, and then
+    /// says so instead of doubling on (21 presses once gave h = 2097 s).
+    #[test]
+    fn coarser_steps_stop_at_the_control_period() {
+        let (mut app, mut sim) = (App::default(), sim());
+        let mut presses = 0;
+        while let Some(Effect::Sim(command)) = app.update(Action::Coarser, &sim) {
+            sim.apply(command, &mut ()).unwrap();
+            presses += 1;
+            assert!(presses < 20, "no end to the doubling");
+        }
+        assert_eq!(sim.config().integrator.step_ns, sim.config().control.period_ns);
+        assert_eq!(presses, 8, "1 ms doubled 7 times is 0.128 s, then the period itself");
+        assert!(app.status.as_deref().is_some_and(|s| s.contains("control period")), "{:?}", app.status);
+        // And `[` halves from there as before.
+        let Some(Effect::Sim(command)) = app.update(Action::Finer, &sim) else { panic!("a set") };
+        sim.apply(command, &mut ()).unwrap();
+        assert_eq!(sim.config().integrator.step_ns, 125_000_000);
     }
 
     #[test]
