@@ -976,3 +976,13 @@ fn euler_inflating_a_bodys_coning_energy_is_warned_about_with_the_step_that_cure
     let paper = descent().args(["check", "bakry2022-blunt"]).output().unwrap();
     assert!(!String::from_utf8_lossy(&paper.stdout).contains("energy"));
 }
+
+#[test]
+fn a_run_index_of_a_scenario_without_dispersions_is_said_to_be_the_nominal_flight() {
+    let out = descent()
+        .args(["sim", "bakry2022", "--run-index", "5", "--no-record", "--set", "end.max_time_s=1"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("bakry2022 has no dispersions: run 5 is its nominal flight"), "{stderr}");
+}

@@ -54,6 +54,11 @@ pub fn campaign_case(
     let draw = dispersions.draw(seed, index).map_err(|e| Failure::setup(anyhow::anyhow!(e)))?;
     let scenario = draw.apply(base).map_err(Failure::setup)?;
     let Some(briefing) = briefing else { return Ok(scenario) };
+    if dispersions.is_empty() {
+        // `mc` flies such a scenario too (every run the same), and prints run indices for it.
+        say(&format!("{} has no dispersions: run {index} is its nominal flight", base.config.name));
+        return Ok(scenario);
+    }
     let values: Vec<String> = draw.values.iter().map(|(k, v)| format!("{k} = {v}")).collect();
     say(&format!("run {index} of seed {seed} (run seed {:#018x}): {}", draw.seed, values.join(", ")));
     if briefing == Briefing::Drill {
