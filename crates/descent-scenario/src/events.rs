@@ -9,6 +9,10 @@ use descent_core::integrate::seconds;
 /// What a drill shows in place of a jet fault: neither the jet nor the time.
 pub const HIDDEN_FAULT: &str = "jet fault: hidden until it happens";
 
+/// What a drill's list of events shows in place of its scheduled jet faults: one line however
+/// many there are, since the count is a clue too.
+pub const HIDDEN_FAULTS: &str = "jet faults: hidden until they happen";
+
 /// What a drill of a campaign case shows in place of the faults it drew: one line whether it
 /// drew none or several, since even that is a clue.
 pub const HIDDEN_DRAWN_FAULTS: &str = "jet faults the campaign drew, if any: hidden until they happen";
@@ -33,18 +37,22 @@ pub fn event_line(event: &Event, faults: Briefing) -> String {
 
 impl Scenario {
     /// One line per scheduled event (a campaign case's drawn faults included), in time order;
-    /// in a drill of a campaign case its drawn faults are one line at the end.
+    /// in a drill the jet faults (and their repairs) are one line at the end, whatever their
+    /// number: [`HIDDEN_DRAWN_FAULTS`] for a campaign case, whether it drew any or not, and
+    /// [`HIDDEN_FAULTS`] for a scenario's own.
     pub fn event_lines(&self, faults: Briefing) -> Vec<String> {
         let hidden = faults == Briefing::Drill;
         let mut lines: Vec<String> = self
             .config
             .events
             .iter()
-            .filter(|e| !(hidden && e.file_index == Event::DRAWN))
+            .filter(|e| !(hidden && (e.file_index == Event::DRAWN || e.action.is_jet_fault())))
             .map(|e| event_line(e, faults))
             .collect();
         if hidden && self.case.is_some() {
             lines.push(HIDDEN_DRAWN_FAULTS.to_string());
+        } else if hidden && self.has_jet_faults() {
+            lines.push(HIDDEN_FAULTS.to_string());
         }
         lines
     }
@@ -123,10 +131,19 @@ mod tests {
         let scenario =
             super::super::load("bakry2022", &[super::super::Override::parse(set).unwrap()]).unwrap();
         let lines = scenario.event_lines(Briefing::Drill);
-        assert_eq!(lines, ["t =    5.000 s  control off", HIDDEN_FAULT]);
+        assert_eq!(lines, ["t =    5.000 s  control off", HIDDEN_FAULTS]);
         let text = lines.join("\n");
         assert!(!text.contains("roll") && !text.contains("40"), "{text}");
-        assert!(text.contains("hidden until it happens"));
+        assert!(text.contains("hidden until they happen"));
+        // Three faults read as one line too: the count would be a clue.
+        let three = "events=[{time_s = 5.0, action = \"control_off\"}, \
+                     {time_s = 40.0, action = \"fail_off\", jet = \"roll-\"}, \
+                     {time_s = 50.0, action = \"stuck_on\", jet = \"roll+\"}, \
+                     {time_s = 60.0, action = \"restore\", jet = \"roll-\"}]";
+        let scenario =
+            super::super::load("bakry2022", &[super::super::Override::parse(three).unwrap()]).unwrap();
+        assert_eq!(scenario.event_lines(Briefing::Drill), ["t =    5.000 s  control off", HIDDEN_FAULTS]);
+        assert_eq!(scenario.event_lines(Briefing::Full).len(), 4);
     }
 
     #[test]

@@ -24,7 +24,7 @@ mod validate;
 pub use descent_core::config::{KeyError, KeyPath, Segment};
 pub use doc::key_path_of;
 pub use error::{Location, NotAllowed, Problem, ScenarioError, TableReadError};
-pub use events::{Briefing, HIDDEN_DRAWN_FAULTS, HIDDEN_FAULT};
+pub use events::{Briefing, HIDDEN_DRAWN_FAULTS, HIDDEN_FAULT, HIDDEN_FAULTS};
 pub use load::{INPUT_LIMIT_BYTES, from_source, load, read_input, resolve_argument};
 
 pub use scenario::{CampaignCase, ExternalLawKeys, Origin, Override, Scenario, Source, raw_value, set_value};
