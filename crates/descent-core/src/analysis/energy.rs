@@ -172,6 +172,22 @@ mod tests {
     }
 
     #[test]
+    fn a_factor_at_the_limit_is_within_it() {
+        let growth = |factor: f64| EnergyGrowth {
+            method: Method::Fixed,
+            step_s: 1e-3,
+            factor,
+            slow_factor: 1.0,
+            step_within_limit_s: 1e-3,
+            methods_within_limit: Vec::new(),
+        };
+        assert!(!growth(ENERGY_FACTOR_LIMIT).exceeds_limit());
+        assert!(growth(ENERGY_FACTOR_LIMIT + 1e-12).exceeds_limit());
+        assert_eq!(factor_text(3.20071), "3.2007");
+        assert_eq!(factor_text(1.418e68), "1.418e68");
+    }
+
+    #[test]
     fn the_paper_model_and_an_error_controlled_step_are_not_judged() {
         let paper = crate::reference::named("bakry2022-blunt").unwrap();
         assert_eq!(coning_energy_growth(&paper), None);
