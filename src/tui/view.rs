@@ -322,17 +322,28 @@ fn draw_charts(frame: &mut Frame, area: Rect, s: &Screen) {
     draw_chart(frame, omega, s, "omega_x rad/s: sim, avg, limit", x, &omega_series, &ticks);
 }
 
-/// The marks (white) and rewinds (magenta) inside the window.
-fn ticks_in(flight: &History, (t0, t1): (f64, f64)) -> Vec<(f64, Color)> {
-    let color = |kind: &TickKind| match kind {
-        TickKind::Mark(_) => Color::White,
-        TickKind::Rewind => Color::Magenta,
-    };
+/// A vertical tick on the charts: a mark (white, solid) or a rewind (magenta, dotted, so the
+/// two stay apart without colour).
+#[derive(Clone, Copy)]
+struct Tick {
+    time_s: f64,
+    color: Color,
+    dotted: bool,
+}
+
+/// How many dots a rewind's tick has from the bottom of a chart to its top.
+const REWIND_DOTS: usize = 9;
+
+/// The marks and rewinds inside the window.
+fn ticks_in(flight: &History, (t0, t1): (f64, f64)) -> Vec<Tick> {
     flight
         .ticks
         .iter()
         .filter(|t| (t0..=t1).contains(&t.time_s))
-        .map(|t| (t.time_s, color(&t.kind)))
+        .map(|t| match t.kind {
+            TickKind::Mark(_) => Tick { time_s: t.time_s, color: Color::White, dotted: false },
+            TickKind::Rewind => Tick { time_s: t.time_s, color: Color::Magenta, dotted: true },
+        })
         .collect()
 }
 
@@ -422,11 +433,21 @@ fn draw_chart(
     title: &str,
     x: (f64, f64),
     series: &[Series],
-    ticks: &[(f64, Color)],
+    ticks: &[Tick],
 ) {
     let (low, high) = y_range(series);
-    let tick_lines: Vec<(Vec<(f64, f64)>, Color)> =
-        ticks.iter().map(|&(t, color)| (vec![(t, low), (t, high)], color)).collect();
+    let tick_lines: Vec<(Vec<(f64, f64)>, Tick)> = ticks
+        .iter()
+        .map(|&tick| {
+            let points = if tick.dotted {
+                let gap = (high - low) / (REWIND_DOTS - 1) as f64;
+                (0..REWIND_DOTS).map(|i| (tick.time_s, low + gap * i as f64)).collect()
+            } else {
+                vec![(tick.time_s, low), (tick.time_s, high)]
+            };
+            (points, tick)
+        })
+        .collect();
     let mut datasets: Vec<Dataset> = series
         .iter()
         .map(|series| {
@@ -438,11 +459,11 @@ fn draw_chart(
             if series.name.is_empty() { dataset } else { dataset.name(series.name) }
         })
         .collect();
-    datasets.extend(tick_lines.iter().map(|(points, color)| {
+    datasets.extend(tick_lines.iter().map(|(points, tick)| {
         Dataset::default()
             .marker(Marker::Braille)
-            .graph_type(GraphType::Line)
-            .style(s.theme.fg(*color))
+            .graph_type(if tick.dotted { GraphType::Scatter } else { GraphType::Line })
+            .style(s.theme.fg(tick.color))
             .data(points)
     }));
     let number = |v: f64| -> String {
