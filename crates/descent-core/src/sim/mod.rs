@@ -776,8 +776,10 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
     #[inline(never)]
     fn report_k_alpha_bound<O: Observer + ?Sized>(&mut self, observer: &mut O) {
         self.stats.k_alpha_bound_exceeded_ns = Some(self.t_ns);
+        // Six digits: the first value past the bound is just past it (0.300011, not
+        // 0.3000108434835058); the exact one is in the samples.
         let text = format!(
-            "averaging assumption violated: k_alpha = {} exceeds its bound {}",
+            "averaging assumption violated: k_alpha = {:.6} exceeds its bound {}",
             self.env.k_alpha,
             self.scenario.config().k_alpha_bound
         );
