@@ -84,14 +84,18 @@ impl fmt::Display for Summary {
             s.peak_k_alpha,
             s.peak_k_omega
         )?;
-        let phase =
-            if s.alpha_avg_end_rad.is_some() { time(s.phase_rate_too_slow_at_s) } else { NO_GAINS.into() };
-        writeln!(
-            f,
-            "  averaging      k_alpha above {} from {}; phase rate below eps*K from {phase}",
-            s.k_alpha_bound,
-            time(s.k_alpha_bound_exceeded_at_s),
-        )?;
+        let k_alpha = match s.k_alpha_bound_exceeded_at_s {
+            Some(_) => {
+                format!("k_alpha above {} from {}", s.k_alpha_bound, time(s.k_alpha_bound_exceeded_at_s))
+            }
+            None => format!("k_alpha never above {}", s.k_alpha_bound),
+        };
+        let phase = match (s.alpha_avg_end_rad, s.phase_rate_too_slow_at_s) {
+            (None, _) => format!("phase rate against eps*K: {NO_GAINS}"),
+            (Some(_), None) => "phase rate never below eps*K".to_string(),
+            (Some(_), at) => format!("phase rate below eps*K from {}", time(at)),
+        };
+        writeln!(f, "  averaging      {k_alpha}; {phase}")?;
         match s.attitude_model {
             Some(model) => writeln!(f, "  jets ({}, control {}, attitude {model})", s.thrusters, s.control)?,
             None => writeln!(f, "  jets ({}, control {})", s.thrusters, s.control)?,
