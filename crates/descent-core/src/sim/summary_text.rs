@@ -128,3 +128,35 @@ impl fmt::Display for Summary {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::reference;
+    use crate::sim::{AnySim, MemoryRecorder};
+
+    fn averaging_line(name: &str, edit: impl FnOnce(&mut crate::config::Config)) -> String {
+        let mut config = reference::named(name).unwrap();
+        config.end.max_time_ns = crate::integrate::ticks(40.0);
+        edit(&mut config);
+        let mut sim = AnySim::new(config);
+        sim.run(&mut MemoryRecorder::default());
+        let text = sim.summary().to_string();
+        text.lines().find(|l| l.trim_start().starts_with("averaging")).unwrap_or_default().to_string()
+    }
+
+    #[test]
+    fn the_averaging_line_says_never_rather_than_from_never() {
+        let paper = averaging_line("bakry2022", |_| {});
+        assert!(
+            paper.contains("k_alpha above 0.3 from 30.04 s; phase rate below eps*K from 0.00 s"),
+            "{paper}"
+        );
+        let quiet = averaging_line("bakry2022-averaging", |_| {});
+        assert!(quiet.contains("k_alpha never above 0.3; phase rate never below eps*K"), "{quiet}");
+        let gainless = averaging_line("bakry2022-averaging", |c| {
+            c.control.mode = crate::control::ControlMode::Law(crate::control::LawKind::Deadband)
+        });
+        assert!(gainless.contains("phase rate against eps*K: n/a"), "{gainless}");
+        assert!(!format!("{paper}{quiet}{gainless}").contains("from never"));
+    }
+}
