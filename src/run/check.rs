@@ -135,8 +135,11 @@ fn describe_rigid_body(out: &mut String, s: &Scenario, omega_rad_s: f64) {
     if s.config.attitude.model != descent_core::motion::AttitudeModelKind::RigidBody {
         return;
     }
-    let half_gyro = 0.5 * s.config.model.vehicle.inertia_ratio() * s.config.entry.roll_rate_rad_s;
-    let omega_alpha = half_gyro.hypot(omega_rad_s);
+    let (lambda_plus, lambda_minus, omega_alpha) = descent_core::model::rigid_body::mode_frequencies(
+        s.config.model.vehicle.inertia_ratio(),
+        s.config.entry.roll_rate_rad_s,
+        omega_rad_s,
+    );
     let _ = writeln!(
         out,
         "\nrigid-body attitude (docs/model.md section 13), transverse gate {} rad",
@@ -145,8 +148,7 @@ fn describe_rigid_body(out: &mut String, s: &Scenario, omega_rad_s: f64) {
     let _ = writeln!(
         out,
         "  at entry: omega_alpha = {omega_alpha:.6} rad/s, lambda+ = {:+.6}, lambda- = {:+.6} rad/s",
-        half_gyro + omega_alpha,
-        half_gyro - omega_alpha
+        lambda_plus, lambda_minus
     );
     if omega_alpha > 0.0 {
         let _ = writeln!(

@@ -9,6 +9,7 @@
 
 use crate::config::Config;
 use crate::integrate::{Method, StepControl, seconds};
+use crate::model::rigid_body::mode_frequencies;
 use crate::model::{State, trajectory};
 
 /// The largest factor a flight may multiply the coning energy by before `check` and `sim`
@@ -63,6 +64,12 @@ impl EnergyGrowth {
     }
 }
 
+/// The warning for `config`, when its step inflates a body's coning energy past the limit:
+/// what `sim` and the console give before the flight (`check` prints the factors beside it).
+pub fn coning_energy_warning(config: &Config) -> Option<String> {
+    coning_energy_growth(config).filter(EnergyGrowth::exceeds_limit).map(|growth| growth.warning())
+}
+
 /// A factor as a person reads it: 1.0292, 16.1577, or 1.418e68 when it is huge.
 pub fn factor_text(factor: f64) -> String {
     if factor < 1e4 { format!("{factor:.4}") } else { format!("{factor:.3e}") }
@@ -94,7 +101,7 @@ pub fn coning_energy_growth(config: &Config) -> Option<EnergyGrowth> {
 /// frequency), every [`TRAJECTORY_STEP_S`] along the trajectory from entry to the end altitude.
 fn coning_frequencies(config: &Config) -> (Vec<f64>, Vec<f64>) {
     let model = &config.model;
-    let half_gyro = (0.5 * model.vehicle.inertia_ratio() * config.entry.roll_rate_rad_s).abs();
+    let ratio = model.vehicle.inertia_ratio();
     let end_s = seconds(config.end.max_time_ns);
     let mut x = State { ..config.entry };
     let mut frequencies = Vec::new();
@@ -105,9 +112,10 @@ fn coning_frequencies(config: &Config) -> (Vec<f64>, Vec<f64>) {
         && frequencies.len() < MAX_TRAJECTORY_STEPS
     {
         let env = model.environment(&x);
-        let omega_alpha = half_gyro.hypot(env.precession_rad_s);
-        frequencies.push(half_gyro + omega_alpha);
-        slow_frequencies.push(omega_alpha - half_gyro);
+        let (plus, minus, _) = mode_frequencies(ratio, config.entry.roll_rate_rad_s, env.precession_rad_s);
+        let (fast, slow) = if plus.abs() >= minus.abs() { (plus, minus) } else { (minus, plus) };
+        frequencies.push(fast.abs());
+        slow_frequencies.push(slow.abs());
         let (dv, dgamma, dh) = trajectory::rates(&x, &env);
         x.velocity_m_s += TRAJECTORY_STEP_S * dv;
         x.flight_path_rad += TRAJECTORY_STEP_S * dgamma;

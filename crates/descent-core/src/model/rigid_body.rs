@@ -134,6 +134,14 @@ pub fn incidence(wind_body: &Vector3<f64>) -> Incidence {
     Incidence { alpha_rad: transverse.atan2(wind_body.x), roll_angle_rad: wind_body.z.atan2(-wind_body.y) }
 }
 
+/// The coning modes' frequencies λ± = ν ± ω_α, ω_α = √(ν² + ω²), ν = ½·(I_x/I)·ω_x, for
+/// `inertia_ratio` I_x/I and ω = `precession_rad_s`: (λ₊, λ₋, ω_α).
+pub fn mode_frequencies(inertia_ratio: f64, roll_rate_rad_s: f64, precession_rad_s: f64) -> (f64, f64, f64) {
+    let half_gyro = 0.5 * inertia_ratio * roll_rate_rad_s;
+    let omega_alpha = half_gyro.hypot(precession_rad_s);
+    (half_gyro + omega_alpha, half_gyro - omega_alpha, omega_alpha)
+}
+
 /// Scenario constants of the rigid-body right-hand side, folded once.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RigidDynamics {
@@ -328,13 +336,9 @@ impl RigidDynamics {
         RigidState { body_rates_rad_s: [body.x, body.y, body.z], ..*x }
     }
 
-    /// The coning modes' frequencies λ± = ν ± ω_α, ω_α = √(ν² + ω²), ν = ½·(I_x/I)·ω_x:
-    /// (λ₊, λ₋, ω_α).
     fn mode_frequencies(&self, roll_rate_rad_s: f64, precession_rad_s: f64) -> (f64, f64, f64) {
         let ratio = self.inertia_axial_kg_m2 / self.inertia_transverse_kg_m2;
-        let half_gyro = 0.5 * ratio * roll_rate_rad_s;
-        let omega_alpha = half_gyro.hypot(precession_rad_s);
-        (half_gyro + omega_alpha, half_gyro - omega_alpha, omega_alpha)
+        mode_frequencies(ratio, roll_rate_rad_s, precession_rad_s)
     }
 
     /// The transverse jets' signed torque demand after the phase gate: `demand_n_m` (the
