@@ -30,10 +30,9 @@ pub struct Flying {
 /// Flies `scenario` to its end and reports as `output` asks.
 pub fn run(scenario: Scenario, output: &OutputOptions, flying: &Flying) -> Result<Outcome, Failure> {
     if !output.quiet
-        && let Some(growth) = descent_core::analysis::energy::coning_energy_growth(&scenario.config)
-        && growth.exceeds_limit()
+        && let Some(warning) = descent_core::analysis::energy::coning_energy_warning(&scenario.config)
     {
-        say(&format!("warning: {}", growth.warning()));
+        say(&format!("warning: {warning}"));
     }
     fly(scenario, output, Launch::Fresh(flying))
 }

@@ -177,11 +177,10 @@ impl ConsoleFlight {
         lines.extend(scenario.event_lines(faults).into_iter().map(|line| format!("scheduled: {line}")));
         let mut opening: Vec<(Level, String)> = lines.into_iter().map(|line| (Level::Info, line)).collect();
         // The numerics' warning, as `sim` and `check` give it: the operator sees it first.
-        if let Some(growth) = descent_core::analysis::energy::coning_energy_growth(&scenario.config)
-            && growth.exceeds_limit()
-        {
-            opening.push((Level::Warning, growth.warning()));
-        }
+        opening.extend(
+            descent_core::analysis::energy::coning_energy_warning(&scenario.config)
+                .map(|warning| (Level::Warning, warning)),
+        );
         let history = fresh_history(&opening);
         let mut flight = Flight::new(scenario, history, outputs.recorders)
             .journaled(journal_path, jiff::Timestamp::now().to_string());

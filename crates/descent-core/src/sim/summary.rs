@@ -124,7 +124,8 @@ impl Summary {
         let per_jet = |f: &dyn Fn(JetId) -> f64| -> BTreeMap<String, f64> {
             JetId::ALL.iter().map(|&jet| (jet.name().to_string(), f(jet))).collect()
         };
-        let criteria = criteria_of(sim, mach_end);
+        let alpha_envelope_end_rad = sim.alpha_envelope_rad();
+        let criteria = criteria_of(sim, mach_end, alpha_envelope_end_rad);
         let at_parachute = *sim.status() == Status::Ended(EndReason::Parachute);
         let criteria_met = at_parachute && criteria.iter().all(|c| c.met);
         let mut summary = Summary {
@@ -184,7 +185,7 @@ impl Summary {
             criteria_met,
             criteria,
             warnings: Vec::new(),
-            alpha_envelope_end_rad: sim.alpha_envelope_rad(),
+            alpha_envelope_end_rad,
             alpha_max_last_10s_rad: stats.alpha_recent.max(),
         };
         summary.warnings = warnings_of(&summary, at_parachute);
@@ -192,13 +193,17 @@ impl Summary {
     }
 }
 
-fn criteria_of<M: AttitudeModel, S: Reconfigurable>(sim: &Sim<M, S>, mach_end: f64) -> Vec<Criterion> {
+fn criteria_of<M: AttitudeModel, S: Reconfigurable>(
+    sim: &Sim<M, S>,
+    mach_end: f64,
+    alpha_envelope_rad: f64,
+) -> Vec<Criterion> {
     let c = &sim.config().criteria;
     let x = sim.state();
     let alpha = match c.alpha_measure {
         AlphaMeasure::Instant => Criterion::at_most("|alpha| rad", x.alpha_rad, c.alpha_max_rad),
         AlphaMeasure::Envelope => {
-            Criterion::at_most("alpha envelope rad", sim.alpha_envelope_rad(), c.alpha_max_rad)
+            Criterion::at_most("alpha envelope rad", alpha_envelope_rad, c.alpha_max_rad)
         }
     };
     let mut list = vec![alpha, Criterion::at_most("|omega_x| rad/s", x.roll_rate_rad_s, c.omega_x_max_rad_s)];
