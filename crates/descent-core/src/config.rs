@@ -202,6 +202,9 @@ pub struct Config {
     pub criteria: Criteria,
     /// Shared: a `set` during a run keeps the same events.
     pub events: Arc<Vec<Event>>,
+    /// The malfunctions this flight flies, armed from its start (the library's others are
+    /// the scenario crate's); shared like the events.
+    pub malfunctions: Arc<Vec<crate::malfunction::Malfunction>>,
     pub sample_every_ns: i64,
 }
 

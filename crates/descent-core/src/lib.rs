@@ -4,8 +4,9 @@
 //!
 //! Layers, each using only those above it: `integrate` and `analysis` (numerics), `model`
 //! (the physics as pure functions), `control` (laws, jets, pulse modulation), `motion` (the
-//! attitude models behind one trait, and what their right-hand side needs), `config` (the
-//! checked values a flight is built from), `sim` (the one step sequencer). No clock,
+//! attitude models behind one trait, and what their right-hand side needs), `malfunction`
+//! (what a fault does and what starts it), `config` (the checked values a flight is built
+//! from), `sim` (the one step sequencer). No clock,
 //! terminal or file I/O: drivers own those. `reference` builds the shipped scenarios in
 //! Rust, so the engine's own tests fly them without reading a file.
 
@@ -16,6 +17,7 @@ pub mod analysis;
 pub mod config;
 pub mod control;
 pub mod integrate;
+pub mod malfunction;
 pub mod model;
 pub mod motion;
 pub mod reference;

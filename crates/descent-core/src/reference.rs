@@ -143,6 +143,7 @@ pub fn bakry2022() -> Config {
         end: EndConfig { parachute_altitude_m: 10000.0, max_time_ns: ticks(1000.0) },
         criteria,
         events: Arc::new(Vec::new()),
+        malfunctions: Arc::new(Vec::new()),
         sample_every_ns: ticks(0.1),
     }
 }

@@ -418,6 +418,7 @@ fn check(
         end,
         criteria,
         events: Arc::new(events),
+        malfunctions: Arc::new(Vec::new()),
         sample_every_ns,
     };
     Some(Scenario {

@@ -155,6 +155,8 @@ pub struct JetBank {
     jets: [Jet; 4],
     /// One bit per jet that is not nominal (the common case, none, costs one test).
     faulty: u8,
+    /// The share of each jet's thrust lost to a degradation (0: full thrust), by index.
+    thrust_loss: [f64; 4],
 }
 
 impl JetBank {
@@ -231,16 +233,29 @@ impl JetBank {
     }
 
     /// Adds a step of `duration_ns` to the on-time and impulse of the jets firing, with
-    /// `thrust_n(id)` their thrust.
+    /// `thrust_n(id)` their rated thrust (a degraded jet gives its share of it).
     #[inline]
     pub fn accumulate(&mut self, duration_ns: i64, thrust_n: impl Fn(JetId) -> f64) {
         for id in JetId::ALL {
+            let factor = self.thrust_factor(id);
             let jet = &mut self.jets[id.index()];
             if jet.is_on() {
                 jet.on_ns += duration_ns;
-                jet.impulse_n_s += thrust_n(id) * crate::integrate::seconds(duration_ns);
+                jet.impulse_n_s += thrust_n(id) * factor * crate::integrate::seconds(duration_ns);
             }
         }
+    }
+
+    /// The share of its rated thrust a jet gives (1 unless degraded).
+    #[inline]
+    pub fn thrust_factor(&self, id: JetId) -> f64 {
+        1.0 - self.thrust_loss[id.index()]
+    }
+
+    /// Degrades a jet: from now on it gives `factor` of what it gave (degradations compound).
+    pub fn degrade(&mut self, id: JetId, factor: f64) {
+        let remaining = self.thrust_factor(id) * factor;
+        self.thrust_loss[id.index()] = 1.0 - remaining;
     }
 
     pub fn total_pulses(&self) -> u64 {
@@ -275,6 +290,22 @@ mod tests {
         assert_eq!(bank.get(JetId::RollMinus).pulses, 1);
         bank.set_fault(JetId::RollMinus, JetFault::Nominal);
         assert!(!bank.get(JetId::RollMinus).is_on());
+    }
+
+    #[test]
+    fn a_degraded_jet_gives_its_share_of_thrust_and_degradations_compound() {
+        let mut bank = JetBank::default();
+        assert_eq!(bank.thrust_factor(JetId::RollPlus), 1.0);
+        bank.degrade(JetId::RollPlus, 0.5);
+        bank.degrade(JetId::RollPlus, 0.5);
+        assert!((bank.thrust_factor(JetId::RollPlus) - 0.25).abs() < 1e-15);
+        assert_eq!(bank.thrust_factor(JetId::RollMinus), 1.0, "only that jet");
+        assert!(bank.all_nominal(), "a weak jet still fires: not a fault of the fault bits");
+        bank.start_pulse(JetId::RollPlus, 0, 1_000_000_000);
+        bank.start_pulse(JetId::RollMinus, 0, 1_000_000_000);
+        bank.accumulate(1_000_000_000, |_| 2.0);
+        assert!((bank.get(JetId::RollPlus).impulse_n_s - 0.5).abs() < 1e-15);
+        assert!((bank.get(JetId::RollMinus).impulse_n_s - 2.0).abs() < 1e-15);
     }
 
     #[test]

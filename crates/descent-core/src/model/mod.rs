@@ -35,6 +35,9 @@ pub struct Model {
     pub amplitudes: AsymmetryAmplitudes,
     /// Products of the constants above that every right-hand-side call needs.
     constants: Constants,
+    /// The air's density relative to the atmosphere model's (1 but after a malfunction that
+    /// shifts it).
+    density_scale: f64,
 }
 
 /// Scenario constants folded once so a right-hand-side call does no redundant work.
@@ -60,13 +63,22 @@ impl Model {
             inertia_ratio: vehicle.inertia_ratio(),
             attitude: attitude::AttitudeConstants::new(epsilon, vehicle.inertia_ratio(), aero.amplitudes()),
         };
-        Self { planet, vehicle, aero, atmosphere, epsilon, amplitudes, constants }
+        Self { planet, vehicle, aero, atmosphere, epsilon, amplitudes, constants, density_scale: 1.0 }
+    }
+
+    /// The air's density from now on is the atmosphere model's times `factor`.
+    pub fn set_density_scale(&mut self, factor: f64) {
+        self.density_scale = factor;
+    }
+
+    pub fn density_scale(&self) -> f64 {
+        self.density_scale
     }
 
     /// The state-only quantities at `x` (one atmosphere lookup, one square root).
     #[inline(always)]
     pub fn environment(&self, x: &State) -> Environment {
-        let density_kg_m3 = self.atmosphere.density_kg_m3(x.altitude_m);
+        let density_kg_m3 = self.atmosphere.density_kg_m3(x.altitude_m) * self.density_scale;
         let dynamic_pressure_pa = 0.5 * density_kg_m3 * x.velocity_m_s * x.velocity_m_s;
         // g(H) = g0·(R0/(R0+H))², with the one division shared with dγ/dt.
         let inverse_distance_per_m = 1.0 / (self.planet.radius_m + x.altitude_m);

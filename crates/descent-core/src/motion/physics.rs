@@ -185,8 +185,8 @@ impl Physics {
         for jet in JetId::ALL {
             if bank.get(jet).is_on() {
                 let channel = jet.channel();
-                let value = torque.get(channel)
-                    + jet.polarity().sign() * self.thrusters.pair(channel).authority_n_m();
+                let authority_n_m = self.thrusters.pair(channel).authority_n_m() * bank.thrust_factor(jet);
+                let value = torque.get(channel) + jet.polarity().sign() * authority_n_m;
                 torque.set(channel, value);
             }
         }

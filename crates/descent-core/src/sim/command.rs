@@ -43,6 +43,9 @@ pub enum CommandError {
     NotManual,
     #[error("a pulse must last at least 1 ns")]
     EmptyPulse,
+    /// A restore of a jet whose malfunction cannot be undone.
+    #[error("hardware failure: not recoverable")]
+    NotRecoverable,
     #[error("{0}")]
     Invalid(String),
 }

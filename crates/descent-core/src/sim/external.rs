@@ -33,7 +33,8 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         let request = LawRequest {
             seq: self.law.seq,
             t_ns: self.t_ns,
-            state: self.x,
+            // The flight software reads the sensors, not the truth.
+            state: self.sensed(),
             env: self.env,
             mach: self.physics.model.mach(&self.x),
             jets: JetId::ALL.map(|jet| self.physics.jets.fault(jet)),
@@ -92,8 +93,9 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
                 let law_values = self.scenario.config().control.law_values.clone();
                 self.physics.set_mode(ControlMode::BELLMAN, &law_values);
                 self.refresh_decay_rates();
-                self.physics.sample_law(&self.x, &self.env);
-                self.commanded = self.physics.demand(&self.x, &self.env);
+                let seen = self.sensed();
+                self.physics.sample_law(&seen, &self.env);
+                self.commanded = self.physics.demand(&seen, &self.env);
                 true
             }
         }

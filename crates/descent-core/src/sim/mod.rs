@@ -7,6 +7,7 @@ mod command;
 mod end;
 mod external;
 mod law_state;
+mod malfunctions;
 mod memory;
 mod observer;
 pub mod replay;
@@ -18,7 +19,7 @@ pub use any::AnySim;
 pub use command::{Command, CommandError};
 pub use end::{EndReason, RunEnd};
 pub use memory::MemoryRecorder;
-pub use observer::{Firing, JetEdge, Level, LogEntry, Observer, Sample};
+pub use observer::{Firing, JetEdge, Level, LogEntry, MalfunctionStart, Observer, Sample};
 pub use replay::{Expected, ReplayError, Replayer};
 pub use summary::{Criterion, Summary};
 pub use summary_text::NO_GAINS;
@@ -29,6 +30,7 @@ use crate::control::{
     Channel, ControlMode, JetBank, JetFault, JetId, Polarity, PulseChannel, ThrusterMode, Torque,
 };
 use crate::integrate::{Dynamics, OdeState, Stepper, locate_crossing, seconds};
+use crate::malfunction::{FaultAction, SensorBias, Truth};
 use crate::model::{Environment, STANDARD_GRAVITY_M_S2, State};
 use crate::motion::{AttitudeModel, Physics, rates_at};
 use stats::{Stats, Threshold};
@@ -139,6 +141,12 @@ pub struct Sim<M: AttitudeModel, S: Reconfigurable> {
     journal: Vec<JournalEntry>,
     /// The external law, when one flies (see `sim::external`).
     law: law_state::ExternalLaw,
+    /// Which of the flight's malfunctions have started.
+    malfunctions: malfunctions::Progress,
+    /// What the sensors add to the truth (malfunctions' biases).
+    sensor_bias: SensorBias,
+    /// One bit per jet a malfunction broke for good: the operator cannot restore it.
+    locked_jets: u8,
 }
 
 impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
@@ -187,6 +195,9 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             started: false,
             journal: Vec::new(),
             law: law_state::ExternalLaw::default(),
+            malfunctions: malfunctions::Progress::new(&config.malfunctions),
+            sensor_bias: SensorBias::default(),
+            locked_jets: 0,
             scenario,
         }
     }
@@ -279,6 +290,11 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         self.ensure_started(observer);
         if self.status != Status::Running {
             return Err(CommandError::Ended);
+        }
+        if let Command::SetJetFault { jet, fault: JetFault::Nominal } = command
+            && self.locked_jets & 1 << jet.index() != 0
+        {
+            return Err(CommandError::NotRecoverable);
         }
         self.execute(&command, observer)?;
         self.log(observer, Level::Info, format!("operator: {}", command.describe()));
@@ -421,6 +437,9 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         } else if self.physics.thrusters.mode == ThrusterMode::Ideal {
             self.emit_edges(observer);
         }
+        if self.malfunctions.conditions_pending {
+            self.start_conditional_malfunctions(observer);
+        }
         if self.t_ns >= self.next_sample_ns {
             self.emit_sample(observer);
         }
@@ -504,6 +523,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             self.apply_event(&action, observer);
             applied = true;
         }
+        applied |= self.start_due_malfunctions(observer);
         if applied {
             // A `set` may have changed what the environment is made of (an inertia, an
             // aerodynamic coefficient): the law must not read the one from before it.
@@ -515,8 +535,9 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             self.next_period_ns = crate::integrate::next_grid_point(self.t_ns, period_ns);
             match self.physics.mode {
                 ControlMode::Law(_) => {
-                    self.physics.sample_law(&self.x, &self.env);
-                    self.commanded = self.physics.demand(&self.x, &self.env);
+                    let seen = self.sensed();
+                    self.physics.sample_law(&seen, &self.env);
+                    self.commanded = self.physics.demand(&seen, &self.env);
                     self.fire_commanded(observer);
                 }
                 ControlMode::External => {
@@ -573,6 +594,9 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         }
         if let Some(event) = self.scenario.config().events.get(self.next_event) {
             next = next.min(event.at_ns);
+        }
+        if let Some(due) = self.malfunctions.next_due_ns(&self.scenario.config().malfunctions) {
+            next = next.min(due);
         }
         next.max(self.t_ns + 1)
     }
@@ -713,6 +737,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         let previous = std::mem::replace(&mut self.physics, fresh);
         self.physics.jets = previous.jets;
         self.physics.jet_torque = previous.jet_torque;
+        self.physics.model.set_density_scale(previous.model.density_scale());
         self.physics.law.inherit(&previous.law);
         self.motion = M::new(&updated.model, &updated.attitude);
         self.refresh_decay_rates();
@@ -881,6 +906,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             k_alpha_bound: self.scenario.config().k_alpha_bound,
             decay_limit_rad_s: self.decay_rate_limit_rad_s,
             body: self.motion.body_attitude(&self.xm),
+            sensor_bias: self.sensor_bias,
         }
     }
 
@@ -930,6 +956,85 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         let level = if summary.criteria_met { Level::Info } else { Level::Warning };
         self.log(observer, level, format!("{verdict}: {}", details.join(", ")));
         self.emit_sample(observer);
+    }
+
+    /// The state as the sensors read it: what the law sees.
+    #[inline]
+    pub(crate) fn sensed(&self) -> State {
+        if self.sensor_bias.is_zero() { self.x } else { self.sensor_bias.seen(&self.x) }
+    }
+
+    /// The tick each of the flight's malfunctions started at (None: not yet).
+    pub fn malfunction_started_ns(&self, index: usize) -> Option<i64> {
+        self.malfunctions.started_ns(index)
+    }
+
+    /// Starts the malfunctions due now; whether any did.
+    fn start_due_malfunctions<O: Observer + ?Sized>(&mut self, observer: &mut O) -> bool {
+        let list = self.scenario.config().malfunctions.clone();
+        let mut started = false;
+        loop {
+            let mach = self.physics.model.mach(&self.x);
+            let truth = Truth { time_s: self.time_s(), state: &self.x, env: &self.env, mach };
+            let Some(index) = self.malfunctions.first_due(&list, self.t_ns, &truth) else { break };
+            self.malfunctions.mark_started(&list, index, self.t_ns);
+            self.start_malfunction(&list[index], observer);
+            observer.malfunction(&MalfunctionStart { t_ns: self.t_ns, index, id: &list[index].id });
+            started = true;
+        }
+        started
+    }
+
+    /// At a step end off the boundaries: a malfunction whose condition now holds starts
+    /// here, and the instant settles again (its jets act from this tick).
+    #[cold]
+    #[inline(never)]
+    fn start_conditional_malfunctions<O: Observer + ?Sized>(&mut self, observer: &mut O) {
+        if self.start_due_malfunctions(observer) {
+            self.env = self.environment_now();
+            self.settle_instant(observer);
+        }
+    }
+
+    /// What a malfunction does to the hardware, and what the hardware reports of it (a jet's
+    /// health and thrust; a biased sensor or a shifted atmosphere report nothing).
+    fn start_malfunction<O: Observer + ?Sized>(
+        &mut self,
+        malfunction: &crate::malfunction::Malfunction,
+        observer: &mut O,
+    ) {
+        for action in &malfunction.actions {
+            match *action {
+                FaultAction::FailOff(jet) | FaultAction::StuckOn(jet) => {
+                    let fault = if matches!(action, FaultAction::FailOff(_)) {
+                        JetFault::FailedOff
+                    } else {
+                        JetFault::StuckOn
+                    };
+                    let command = Command::SetJetFault { jet, fault };
+                    // A jet fault is always carried out (execute refuses none).
+                    let _ = self.execute(&command, observer);
+                    if !malfunction.recoverable {
+                        self.locked_jets |= 1 << jet.index();
+                    }
+                    self.log(observer, Level::Warning, format!("jet {jet} {}", fault.name()));
+                }
+                FaultAction::Degrade { jet, factor } => {
+                    self.physics.jets.degrade(jet, factor);
+                    let share = 100.0 * self.physics.jets.thrust_factor(jet);
+                    self.log(
+                        observer,
+                        Level::Warning,
+                        format!("jet {jet} thrust low: {share:.0} % of rated"),
+                    );
+                }
+                FaultAction::Bias { sensor, offset } => self.sensor_bias.add(sensor, offset),
+                FaultAction::DensityScale { factor } => {
+                    let scale = self.physics.model.density_scale() * factor;
+                    self.physics.model.set_density_scale(scale);
+                }
+            }
+        }
     }
 
     fn log<O: Observer + ?Sized>(&mut self, observer: &mut O, level: Level, text: String) {
@@ -998,5 +1103,7 @@ fn step_to_end<S: OdeState, D: Dynamics<S>>(
 
 #[cfg(test)]
 mod external_tests;
+#[cfg(test)]
+mod malfunction_tests;
 #[cfg(test)]
 mod tests;

@@ -39,12 +39,30 @@ pub struct Sample {
     /// The real orientation and body rates when the rigid body flies (None for the paper
     /// model, whose attitude is only α, θ).
     pub body: Option<crate::motion::BodyAttitude>,
+    /// What the sensors add to the true α and ω_x (a malfunction's bias): the law and the
+    /// console read `state` plus this.
+    pub sensor_bias: crate::malfunction::SensorBias,
 }
 
 impl Sample {
     pub fn time_s(&self) -> f64 {
         crate::integrate::seconds(self.t_ns)
     }
+
+    /// The state as the sensors read it (the truth when no bias is in force).
+    pub fn sensed(&self) -> State {
+        if self.sensor_bias.is_zero() { self.state } else { self.sensor_bias.seen(&self.state) }
+    }
+}
+
+/// A malfunction of the flight starting: the truth, for the instructor, the journal and the
+/// debrief (the trainee sees only what the hardware reports of it, in the log).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MalfunctionStart<'a> {
+    pub t_ns: i64,
+    /// Its index in the flight's list (`Config::malfunctions`).
+    pub index: usize,
+    pub id: &'a str,
 }
 
 /// A jet switching on or off, at its exact tick.
@@ -98,6 +116,8 @@ pub trait Observer {
     fn command(&mut self, _t_ns: i64, _command: &Command) {}
     /// The external law answered at a control-period start (`t_ns`).
     fn law(&mut self, _t_ns: i64, _reply: &LawReply) {}
+    /// A malfunction started (after the log lines of what the hardware reports).
+    fn malfunction(&mut self, _start: &MalfunctionStart<'_>) {}
 }
 
 /// Observes nothing (the fastest run).
@@ -123,6 +143,9 @@ macro_rules! forward_observer {
         }
         fn law(&mut self, t_ns: i64, reply: &LawReply) {
             (**self).law(t_ns, reply)
+        }
+        fn malfunction(&mut self, start: &MalfunctionStart<'_>) {
+            (**self).malfunction(start)
         }
     };
 }
@@ -161,6 +184,10 @@ impl<A: Observer, B: Observer> Observer for (A, B) {
         self.0.law(t_ns, reply);
         self.1.law(t_ns, reply);
     }
+    fn malfunction(&mut self, start: &MalfunctionStart<'_>) {
+        self.0.malfunction(start);
+        self.1.malfunction(start);
+    }
 }
 
 /// Any number of observers.
@@ -182,5 +209,8 @@ impl<T: Observer> Observer for Vec<T> {
     }
     fn law(&mut self, t_ns: i64, reply: &LawReply) {
         self.iter_mut().for_each(|o| o.law(t_ns, reply));
+    }
+    fn malfunction(&mut self, start: &MalfunctionStart<'_>) {
+        self.iter_mut().for_each(|o| o.malfunction(start));
     }
 }
