@@ -28,6 +28,7 @@ pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
                 let tell = (!args.output.quiet).then_some(Briefing::Full);
                 scenario = campaign_case(&scenario, args.seed, index, tell)?;
             }
+            let scenario = crate::session::load::arm_malfunctions(scenario, &args.malfunction)?;
             let flying = headless::Flying { law, journal: args.journal.clone() };
             headless::run(scenario, &OutputOptions::from(&args.output), &flying)
         }
@@ -138,12 +139,16 @@ fn console(args: &RunArgs) -> Result<Outcome, Failure> {
                 let tell = (!args.output.quiet).then_some(briefing);
                 scenario = campaign_case(&scenario, args.seed, index, tell)?;
             }
-            (scenario, None)
+            (crate::session::load::arm_malfunctions(scenario, &args.malfunction)?, None)
         }
     };
-    if args.drill && scenario.case.is_none() && !scenario.has_jet_faults() {
+    if args.drill
+        && scenario.case.is_none()
+        && !scenario.has_jet_faults()
+        && scenario.config.malfunctions.is_empty()
+    {
         return Err(Failure::setup(anyhow::anyhow!(
-            "--drill hides jet faults, and `{}` schedules none: fly a campaign case (--seed S --run-index K) or a scenario with jet-fault events",
+            "--drill hides jet faults and malfunctions, and `{}` schedules none: fly a campaign case (--seed S --run-index K), a scenario with jet-fault events, or --malfunction ID",
             scenario.config.name
         )));
     }

@@ -164,6 +164,9 @@ pub struct SimArgs {
     /// The campaign's master seed, with --run-index
     #[arg(long, value_name = "S", default_value_t = 0, requires = "run_index")]
     pub seed: u64,
+    /// Fly these malfunctions of the scenario's library (`descent check` lists them), armed from the start
+    #[arg(long, value_name = "ID[,ID...]", value_delimiter = ',')]
+    pub malfunction: Vec<String>,
 }
 
 pub const MC_HELP: &str = "\
@@ -323,6 +326,9 @@ pub struct RunArgs {
     /// A drill: the scheduled jet faults stay hidden until they happen, and the flight ends with a debrief against the law alone (needs --run-index or a scenario with jet-fault events)
     #[arg(long)]
     pub drill: bool,
+    /// Fly these malfunctions of the scenario's library (`descent check` lists them), armed from the start; with --drill they stay hidden until they happen
+    #[arg(long, value_name = "ID[,ID...]", value_delimiter = ',', conflicts_with = "replay")]
+    pub malfunction: Vec<String>,
     /// Output flags (used as `descent sim` uses them; the CSV/JSON ones when there is no terminal)
     #[command(flatten)]
     pub output: OutputArgs,

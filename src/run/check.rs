@@ -128,7 +128,35 @@ pub fn describe(s: &Scenario) -> String {
             let _ = writeln!(out, "  {line}");
         }
     }
+    describe_malfunctions(&mut out, s);
     out
+}
+
+/// The scenario's malfunction library: what each does, what starts it and what the debrief
+/// expects of the operator.
+fn describe_malfunctions(out: &mut String, s: &Scenario) {
+    let library = &s.malfunctions;
+    if library.entries.is_empty() {
+        return;
+    }
+    let _ = writeln!(out, "malfunctions (fly them with --malfunction ID[,ID...]):");
+    for entry in &library.entries {
+        let m = &entry.malfunction;
+        let actions: Vec<String> = m.actions.iter().map(|a| a.describe()).collect();
+        let recoverable = if m.recoverable { "" } else { "; not recoverable" };
+        let _ = writeln!(out, "  {}: {}", m.id, entry.title);
+        let _ = writeln!(out, "      {}: {}{recoverable}", entry.trigger_text(library), actions.join(", "));
+        let mut expected = Vec::new();
+        if let Some(seconds) = entry.expect.ack_within_s {
+            expected.push(format!("acknowledge within {seconds} s"));
+        }
+        if let Some((command, seconds)) = &entry.expect.command {
+            expected.push(format!("`{command}` within {seconds} s"));
+        }
+        if !expected.is_empty() {
+            let _ = writeln!(out, "      expected: {}", expected.join(", "));
+        }
+    }
 }
 
 /// A body model's coning modes at entry (docs/model.md section 13) and the inputs it reads

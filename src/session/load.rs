@@ -35,10 +35,20 @@ pub fn journal_scenario(journal: &Journal) -> Result<Scenario, Failure> {
     let fail = |e: &dyn std::fmt::Display| Failure::setup(anyhow::anyhow!("the journal's scenario: {e}"));
     let overrides = journal.parsed_overrides().map_err(|e| fail(&e))?;
     let scenario = descent_scenario::from_source(journal.source(), &overrides).map_err(|e| fail(&e))?;
-    match journal.campaign {
-        Some(run) => campaign_case(&scenario, run.seed, run.run_index, None),
-        None => Ok(scenario),
+    let scenario = match journal.campaign {
+        Some(run) => campaign_case(&scenario, run.seed, run.run_index, None)?,
+        None => scenario,
+    };
+    scenario.arming(&journal.malfunctions).map_err(|e| fail(&e))
+}
+
+/// The scenario flying the library's malfunctions `ids` (`--malfunction`): an unknown id, or
+/// one that follows a malfunction not armed, is a usage error.
+pub fn arm_malfunctions(scenario: Scenario, ids: &[String]) -> Result<Scenario, Failure> {
+    if ids.is_empty() {
+        return Ok(scenario);
     }
+    scenario.arming(ids).map_err(|e| Failure::setup(anyhow::anyhow!("--malfunction: {e}")))
 }
 
 /// Run `index` of a campaign with master seed `seed`, as `descent mc` flies it. With a

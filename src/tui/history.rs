@@ -158,7 +158,8 @@ impl Observer for History {
         let due = self.last_point_ns.is_none_or(|last| sample.t_ns - last >= spacing_ns);
         if due {
             self.last_point_ns = Some(sample.t_ns);
-            let x = &sample.state;
+            // The console shows what the sensors read (a biased sensor fools it too).
+            let x = &sample.sensed();
             self.history.push(Point {
                 time_s,
                 altitude_m: x.altitude_m,

@@ -495,9 +495,10 @@ fn draw_chart(
 
 fn draw_readouts(frame: &mut Frame, area: Rect, s: &Screen) {
     let sim = s.sim;
-    let x = sim.state();
     let env = sim.environment();
     let sample = sim.sample_now();
+    // What the sensors read: a biased sensor fools the operator as it fools the law.
+    let x = &sample.sensed();
     let bound = sim.config().k_alpha_bound;
     let k_style = if env.k_alpha > bound { s.theme.fg(Color::Red) } else { Style::default() };
     let phase_slow =

@@ -27,11 +27,18 @@ pub const SCENARIOS: &[Builtin] = &[
     },
 ];
 
-/// Tables by their path relative to `scenarios/`.
-pub const TABLES: &[(&str, &str)] = &[(
-    "atmospheres/mars_gram_2010_nominal.csv",
-    include_str!("../../../scenarios/atmospheres/mars_gram_2010_nominal.csv"),
-)];
+/// The malfunction library every built-in scenario offers (one of [`TABLES`]).
+pub const MALFUNCTIONS: &str = "malfunctions/mars-edl.toml";
+
+/// The files the shipped scenarios name (atmosphere tables, the malfunction library) by
+/// their path relative to `scenarios/`.
+pub const TABLES: &[(&str, &str)] = &[
+    (
+        "atmospheres/mars_gram_2010_nominal.csv",
+        include_str!("../../../scenarios/atmospheres/mars_gram_2010_nominal.csv"),
+    ),
+    ("malfunctions/mars-edl.toml", include_str!("../../../scenarios/malfunctions/mars-edl.toml")),
+];
 
 pub fn scenario(name: &str) -> Option<&'static Builtin> {
     SCENARIOS.iter().find(|b| b.name == name)

@@ -13,6 +13,9 @@ pub const HIDDEN_FAULT: &str = "jet fault: hidden until it happens";
 /// many there are, since the count is a clue too.
 pub const HIDDEN_FAULTS: &str = "jet faults: hidden until they happen";
 
+/// What a drill's list of events shows in place of the malfunctions it arms.
+pub const HIDDEN_MALFUNCTIONS: &str = "malfunctions: hidden until they happen";
+
 /// What a drill of a campaign case shows in place of the faults it drew: one line whether it
 /// drew none or several, since even that is a clue.
 pub const HIDDEN_DRAWN_FAULTS: &str = "jet faults the campaign drew, if any: hidden until they happen";
@@ -53,6 +56,18 @@ impl Scenario {
             lines.push(HIDDEN_DRAWN_FAULTS.to_string());
         } else if hidden && self.has_jet_faults() {
             lines.push(HIDDEN_FAULTS.to_string());
+        }
+        if hidden && !self.config.malfunctions.is_empty() {
+            lines.push(HIDDEN_MALFUNCTIONS.to_string());
+        } else if !hidden {
+            for entry in self.armed_entries() {
+                lines.push(format!(
+                    "malfunction {}: {}, {}",
+                    entry.id(),
+                    entry.title,
+                    entry.trigger_text(&self.malfunctions)
+                ));
+            }
         }
         lines
     }

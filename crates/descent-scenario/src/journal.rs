@@ -43,6 +43,10 @@ pub struct Journal {
     /// again. Absent from journals of other flights (and from those of older builds).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub campaign: Option<CampaignRun>,
+    /// The ids of the library's malfunctions the flight armed from its start
+    /// (`--malfunction`), so a replay arms them again.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub malfunctions: Vec<String>,
     /// How the flight ended, so a replay can check itself against it.
     pub expected: Option<Expected>,
     #[serde(default, rename = "command")]
@@ -292,6 +296,7 @@ impl Journal {
             rewinds: Vec::new(),
             scenario_toml: scenario.source.text.clone(),
             campaign: scenario.case.map(|c| CampaignRun { seed: c.seed, run_index: c.run_index }),
+            malfunctions: scenario.config.malfunctions.iter().map(|m| m.id.clone()).collect(),
             expected: None,
             commands: Vec::new(),
             law_tape: Vec::new(),

@@ -16,6 +16,7 @@ mod events;
 pub mod journal;
 pub mod laws;
 mod load;
+pub mod malfunctions;
 pub mod raw;
 mod scenario;
 pub mod table;

@@ -12,6 +12,12 @@ use descent_core::motion::AttitudeModelKind;
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawScenario {
+    /// A malfunction library file, relative to the scenario's folder.
+    #[serde(default)]
+    pub malfunctions: Option<String>,
+    /// The scenario's own `[[malfunction]]` entries.
+    #[serde(default)]
+    pub malfunction: Vec<crate::malfunctions::RawMalfunction>,
     pub scenario: RawMeta,
     pub planet: RawPlanet,
     pub atmosphere: RawAtmosphere,

@@ -127,6 +127,8 @@ pub struct Scenario {
     /// The campaign run this scenario is (`descent sim/run --seed S --run-index K`), if any.
     pub case: Option<CampaignCase>,
     pub(crate) table: Option<Arc<AtmosphereTable>>,
+    /// The malfunctions it offers (`config.malfunctions` holds those a flight arms).
+    pub malfunctions: Arc<super::malfunctions::Library>,
 }
 
 /// `[control.external]` as checked: the command or the address of the law, and how long to

@@ -58,7 +58,10 @@ impl Scenario {
     pub fn with_overrides(&self, extra: &[Override]) -> Result<Self, ScenarioError> {
         let mut overrides = self.overrides.clone();
         overrides.extend_from_slice(extra);
-        build(self.source.clone(), overrides, TableSource::Loaded(self.table.clone()), false)
+        let mut scenario =
+            build(self.source.clone(), overrides, TableSource::Loaded(self.table.clone()), false)?;
+        scenario.keep_malfunctions_of(self);
+        Ok(scenario)
     }
 }
 
@@ -108,7 +111,17 @@ pub(super) fn rebuild(base: &Scenario, set: Override) -> Result<Scenario, Scenar
     scenario.config.events = base.config.events.clone();
     scenario.events_doc = base.events_doc.clone();
     scenario.case = base.case;
+    scenario.keep_malfunctions_of(base);
     Ok(scenario)
+}
+
+impl Scenario {
+    /// A scenario rebuilt from `base` (a `set`, a campaign's draw) offers and arms the same
+    /// malfunctions: the library was read and checked once, at load.
+    fn keep_malfunctions_of(&mut self, base: &Scenario) {
+        self.malfunctions = base.malfunctions.clone();
+        self.config.malfunctions = base.config.malfunctions.clone();
+    }
 }
 
 /// Applies `apply` to `doc` and checks the result; `overrides` is what the scenario keeps
@@ -166,12 +179,19 @@ fn build_from(
     })?;
 
     let mut checker = Checker::default();
+    let reader = match &tables {
+        TableSource::Read(read) => Some(*read),
+        TableSource::Loaded(_) => None,
+    };
     let table = match (&raw.atmosphere.model, tables) {
         (AtmosphereModel::Table, TableSource::Read(read)) => load_table(&raw, read, &mut checker),
         (AtmosphereModel::Table, TableSource::Loaded(table)) => table,
         _ => None,
     };
-    let scenario = check(&raw, table, &mut checker, source.clone(), overrides.clone(), doc.clone());
+    let mut scenario = check(&raw, table, &mut checker, source.clone(), overrides.clone(), doc.clone());
+    if let (Some(scenario), Some(read)) = (scenario.as_mut(), reader) {
+        scenario.malfunctions = Arc::new(load_malfunctions(&raw, read, &source, &mut checker)?);
+    }
     if check_events && let Some(scenario) = &scenario {
         check_set_events(scenario, &mut checker);
     }
@@ -188,6 +208,48 @@ fn build_from(
             Ok(scenario)
         }
         _ => Err(invalid(checker.problems)),
+    }
+}
+
+/// The scenario's own `[[malfunction]]` entries and those of the file its `malfunctions` key
+/// names (read relative to it), checked together; the file's problems are located in it.
+fn load_malfunctions(
+    raw: &RawScenario,
+    read: &dyn Fn(&str) -> Result<String, TableReadError>,
+    source: &Source,
+    checker: &mut Checker,
+) -> Result<super::malfunctions::Library, ScenarioError> {
+    use super::malfunctions::{LibraryFileError, Written, check, located, read_library_file};
+    let origin_of = |name: &str| match &source.origin {
+        super::Origin::File(path) => {
+            path.parent().unwrap_or(std::path::Path::new("")).join(name).display().to_string()
+        }
+        super::Origin::Builtin(_) => format!("built-in:{name}"),
+    };
+    // A built-in scenario offers the shipped library unless it names its own.
+    let builtin = matches!(source.origin, super::Origin::Builtin(_)).then_some(super::builtin::MALFUNCTIONS);
+    let file = match raw.malfunctions.as_deref().or(builtin) {
+        Some(name) => match read_library_file(name, read, &origin_of(name)) {
+            Ok(read) => Some((origin_of(name), read)),
+            Err(LibraryFileError::Unreadable(message)) => {
+                checker.problem(&key("malfunctions"), message);
+                None
+            }
+            Err(LibraryFileError::Invalid(error)) => return Err(error),
+        },
+        None => None,
+    };
+    let mut lists = vec![Written { entries: &raw.malfunction, origin: source.label() }];
+    if let Some((origin, (_, entries))) = &file {
+        lists.push(Written { entries, origin: origin.clone() });
+    }
+    let mut checkers = vec![std::mem::take(checker), Checker::default()];
+    let library = check(&lists, &mut checkers);
+    let file_problems = checkers.pop().map(|c| c.problems).unwrap_or_default();
+    *checker = checkers.pop().unwrap_or_default();
+    match file {
+        Some((origin, (text, _))) if !file_problems.is_empty() => Err(located(&origin, &text, file_problems)),
+        _ => Ok(library),
     }
 }
 
@@ -432,6 +494,7 @@ fn check(
         overrides,
         case: None,
         table,
+        malfunctions: Arc::default(),
     })
 }
 
@@ -477,6 +540,9 @@ fn name_missing_section(key: KeyPath, message: String) -> (KeyPath, String) {
 /// every event).
 fn without_events(mut doc: toml::Table) -> toml::Table {
     doc.remove("events");
+    // The malfunctions are read once, at load; a drill's view of the document must not
+    // show them.
+    doc.remove("malfunction");
     doc
 }
 
