@@ -97,6 +97,10 @@ pub struct Summary {
     pub alpha_envelope_end_rad: f64,
     /// |α|'s largest value over the last 10 s of the flight, every step and the end included.
     pub alpha_max_last_10s_rad: f64,
+    /// Each armed malfunction's start (s), None if it never started; absent when none was
+    /// armed.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub malfunctions_started_s: BTreeMap<String, Option<f64>>,
 }
 
 fn at_s(t: Option<i64>) -> Option<f64> {
@@ -194,6 +198,12 @@ impl Summary {
             warnings: Vec::new(),
             alpha_envelope_end_rad,
             alpha_max_last_10s_rad: stats.alpha_recent.max(),
+            malfunctions_started_s: scenario
+                .malfunctions
+                .iter()
+                .enumerate()
+                .map(|(index, m)| (m.id.clone(), at_s(sim.malfunction_started_ns(index))))
+                .collect(),
         };
         summary.warnings = warnings_of(&summary, at_parachute);
         summary

@@ -112,6 +112,17 @@ impl fmt::Display for Summary {
             )?;
         }
         writeln!(f, "    propellant total {:.5} kg", s.propellant_kg)?;
+        if !s.malfunctions_started_s.is_empty() {
+            let started: Vec<String> = s
+                .malfunctions_started_s
+                .iter()
+                .map(|(id, at)| match at {
+                    Some(at) => format!("{id} at {at:.3} s"),
+                    None => format!("{id} never started"),
+                })
+                .collect();
+            writeln!(f, "  malfunctions   {}", started.join(", "))?;
+        }
         writeln!(
             f,
             "  integrator     {}: {} steps, {} rejected, {} right-hand-side evaluations",
