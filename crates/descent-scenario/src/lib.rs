@@ -15,6 +15,7 @@ mod error;
 mod events;
 pub mod journal;
 pub mod laws;
+pub mod library;
 mod load;
 pub mod malfunctions;
 pub mod raw;

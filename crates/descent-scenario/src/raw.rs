@@ -17,7 +17,7 @@ pub struct RawScenario {
     pub malfunctions: Option<String>,
     /// The scenario's own `[[malfunction]]` entries.
     #[serde(default)]
-    pub malfunction: Vec<crate::malfunctions::RawMalfunction>,
+    pub malfunction: Vec<crate::library::RawMalfunction>,
     pub scenario: RawMeta,
     pub planet: RawPlanet,
     pub atmosphere: RawAtmosphere,

@@ -128,7 +128,7 @@ pub struct Scenario {
     pub case: Option<CampaignCase>,
     pub(crate) table: Option<Arc<AtmosphereTable>>,
     /// The malfunctions it offers (`config.malfunctions` holds those a flight arms).
-    pub malfunctions: Arc<super::malfunctions::Library>,
+    pub malfunctions: Arc<super::library::Library>,
 }
 
 /// `[control.external]` as checked: the command or the address of the law, and how long to

@@ -218,8 +218,8 @@ fn load_malfunctions(
     read: &dyn Fn(&str) -> Result<String, TableReadError>,
     source: &Source,
     checker: &mut Checker,
-) -> Result<super::malfunctions::Library, ScenarioError> {
-    use super::malfunctions::{LibraryFileError, Written, check, located, read_library_file};
+) -> Result<super::library::Library, ScenarioError> {
+    use super::library::{Written, check, located};
     let origin_of = |name: &str| match &source.origin {
         super::Origin::File(path) => {
             path.parent().unwrap_or(std::path::Path::new("")).join(name).display().to_string()
@@ -251,6 +251,41 @@ fn load_malfunctions(
         Some((origin, (text, _))) if !file_problems.is_empty() => Err(located(&origin, &text, file_problems)),
         _ => Ok(library),
     }
+}
+
+/// Why a library file could not be taken: unreadable (a problem of the scenario's
+/// `malfunctions` key), or unparsable (located in the file itself).
+enum LibraryFileError {
+    Unreadable(String),
+    Invalid(ScenarioError),
+}
+
+/// Reads the library file a scenario names (its text, from the scenario's folder or the
+/// embedded files) and parses it; its problems are located in it.
+fn read_library_file(
+    name: &str,
+    read: &dyn Fn(&str) -> Result<String, TableReadError>,
+    origin: &str,
+) -> Result<(String, Vec<super::library::RawMalfunction>), LibraryFileError> {
+    let text =
+        read(name).map_err(|e| LibraryFileError::Unreadable(format!("cannot read `{name}`: {}", e.0)))?;
+    let (opened, limit) = (crate::load::tables_at_most(&text), crate::load::SCENARIO_TABLE_LIMIT);
+    if opened > limit {
+        let error = ScenarioError::TooManyTables { origin: origin.to_string(), tables: opened, limit };
+        return Err(LibraryFileError::Invalid(error));
+    }
+    let value: toml::Table = toml::from_str(&text).map_err(|e| {
+        let (line, column) = doc::line_column(&text, e.span().map_or(0, |s| s.start));
+        let message = e.message().trim().to_string();
+        LibraryFileError::Invalid(ScenarioError::Syntax { origin: origin.to_string(), line, column, message })
+    })?;
+    let raw: super::library::RawLibraryFile = serde_path_to_error::deserialize(toml::Value::Table(value))
+        .map_err(|e| {
+            let key = doc::key_path_of(e.path());
+            let message = e.inner().message().trim().replace("expected f64", "expected a number");
+            LibraryFileError::Invalid(super::library::located(origin, &text, vec![(key, message)]))
+        })?;
+    Ok((text, raw.malfunction))
 }
 
 /// Whether `scenario` accepts `value` at `key` (why not, if it does not): a dispersion's
