@@ -215,6 +215,7 @@ pub enum JournalCommand {
     Set { key: String, value: toml::Value },
     Fire { jet: String, duration_ns: i64 },
     Mark { note: String },
+    Acknowledge,
 }
 
 impl From<&Command> for JournalCommand {
@@ -231,6 +232,7 @@ impl From<&Command> for JournalCommand {
                 JournalCommand::Fire { jet: jet.name().into(), duration_ns: *duration_ns }
             }
             Command::Mark { note } => JournalCommand::Mark { note: note.clone() },
+            Command::Acknowledge => JournalCommand::Acknowledge,
         }
     }
 }
@@ -274,6 +276,7 @@ impl JournalCommand {
                 Command::Fire { jet: jet(name)?, duration_ns: *duration_ns }
             }
             JournalCommand::Mark { note } => Command::Mark { note: note.clone() },
+            JournalCommand::Acknowledge => Command::Acknowledge,
         })
     }
 }

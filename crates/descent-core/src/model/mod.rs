@@ -4,6 +4,7 @@
 
 pub mod atmosphere;
 pub mod attitude;
+pub mod deploy;
 mod environment;
 pub mod rigid_body;
 pub mod six_dof;

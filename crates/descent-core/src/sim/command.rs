@@ -16,6 +16,8 @@ pub enum Command {
     Fire { jet: JetId, duration_ns: i64 },
     /// Drop a mark with a note into the log.
     Mark { note: String },
+    /// Acknowledge every alarm raised so far (the master alarms go dark).
+    Acknowledge,
 }
 
 impl Command {
@@ -30,6 +32,7 @@ impl Command {
                 format!("manual pulse {jet} for {} ms", *duration_ns as f64 * 1e-6)
             }
             Command::Mark { note } => format!("mark: {note}"),
+            Command::Acknowledge => "alarms acknowledged".to_string(),
         }
     }
 }

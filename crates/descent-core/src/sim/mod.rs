@@ -2,6 +2,7 @@
 //! that sequences a step. Every driver (headless, TUI, campaign, replay) calls
 //! [`Sim::advance_to`] and [`Sim::apply`], so they all produce the same samples.
 
+mod alarms;
 mod any;
 mod command;
 mod end;
@@ -15,6 +16,7 @@ pub mod stats;
 mod summary;
 mod summary_text;
 
+pub use alarms::{Alarm, AlarmChange, AlarmClass, AlarmKind, Alarms};
 pub use any::AnySim;
 pub use command::{Command, CommandError};
 pub use end::{EndReason, RunEnd};
@@ -34,6 +36,9 @@ use crate::malfunction::{FaultAction, SensorBias, Truth};
 use crate::model::{Environment, STANDARD_GRAVITY_M_S2, State};
 use crate::motion::{AttitudeModel, Physics, rates_at};
 use stats::{Stats, Threshold};
+
+/// How often the deploy predictions are reviewed (sim time).
+pub const PREDICTION_EVERY_NS: i64 = 1_000_000_000;
 
 /// How close to the end altitude the final state must land (docs/model.md section 8).
 pub const CROSSING_TOLERANCE_M: f64 = 1e-3;
@@ -147,6 +152,10 @@ pub struct Sim<M: AttitudeModel, S: Reconfigurable> {
     sensor_bias: SensorBias,
     /// One bit per jet a malfunction broke for good: the operator cannot restore it.
     locked_jets: u8,
+    /// Caution and warning.
+    alarms: Alarms,
+    /// When the deploy predictions are next reviewed.
+    next_prediction_ns: i64,
 }
 
 impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
@@ -198,6 +207,8 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             malfunctions: malfunctions::Progress::new(&config.malfunctions),
             sensor_bias: SensorBias::default(),
             locked_jets: 0,
+            alarms: Alarms::default(),
+            next_prediction_ns: 0,
             scenario,
         }
     }
@@ -264,6 +275,9 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
     }
     pub fn physics(&self) -> &Physics {
         &self.physics
+    }
+    pub fn alarms(&self) -> &Alarms {
+        &self.alarms
     }
 
     /// Advances by whole steps until the clock reaches `target_ns` (the last step may end
@@ -352,6 +366,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         self.process_instant(observer);
         self.settle_instant(observer);
         self.update_stats(observer);
+        self.review_predictions(observer);
         self.emit_sample(observer);
     }
 
@@ -439,6 +454,9 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         }
         if self.malfunctions.conditions_pending {
             self.start_conditional_malfunctions(observer);
+        }
+        if self.t_ns >= self.next_prediction_ns {
+            self.review_predictions(observer);
         }
         if self.t_ns >= self.next_sample_ns {
             self.emit_sample(observer);
@@ -675,6 +693,12 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
                     let thrust_n = self.physics.thrusters.thrust_n(*jet);
                     observer.firing(&Firing { t_ns: self.t_ns, jet: *jet, duration_ns: None, thrust_n });
                 }
+                self.review_jet_alarms(*jet, observer);
+            }
+            Command::Acknowledge => {
+                for index in self.alarms.acknowledge_all(self.t_ns) {
+                    observer.alarm(self.t_ns, &self.alarms.list()[index], AlarmChange::Acknowledged);
+                }
             }
             Command::SetControl(mode) => {
                 if *mode != self.physics.mode {
@@ -809,6 +833,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             self.scenario.config().k_alpha_bound
         );
         self.log(observer, Level::Warning, text);
+        self.raise_alarm(AlarmKind::KAlphaBound, "k_alpha above its bound".into(), observer);
     }
 
     #[cold]
@@ -821,6 +846,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             self.decay_rate_limit_rad_s.unwrap_or(0.0)
         );
         self.log(observer, Level::Warning, text);
+        self.raise_alarm(AlarmKind::PhaseRateSlow, "phase rate below eps*K".into(), observer);
     }
 
     #[cold]
@@ -832,6 +858,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             self.x.roll_rate_rad_s, self.x.alpha_rad
         );
         self.log(observer, Level::Warning, text);
+        self.raise_alarm(AlarmKind::BranchLeft, "model branch left".into(), observer);
     }
 
     fn compute_averaged_decay(physics: &Physics) -> Option<[f64; 2]> {
@@ -958,6 +985,90 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         self.emit_sample(observer);
     }
 
+    fn raise_alarm<O: Observer + ?Sized>(&mut self, kind: AlarmKind, text: String, observer: &mut O) {
+        if let Some(index) = self.alarms.raise(kind, text, self.t_ns) {
+            observer.alarm(self.t_ns, &self.alarms.list()[index], AlarmChange::Raised);
+        }
+    }
+
+    fn clear_alarm<O: Observer + ?Sized>(&mut self, kind: AlarmKind, observer: &mut O) {
+        if let Some(index) = self.alarms.clear(kind, self.t_ns) {
+            observer.alarm(self.t_ns, &self.alarms.list()[index], AlarmChange::Cleared);
+        }
+    }
+
+    /// A jet's health as its alarms show it: stuck on a warning, failed off a caution.
+    fn review_jet_alarms<O: Observer + ?Sized>(&mut self, jet: JetId, observer: &mut O) {
+        let fault = self.physics.jets.fault(jet);
+        let (stuck, failed) = (AlarmKind::JetStuckOn(jet), AlarmKind::JetFailedOff(jet));
+        match fault {
+            JetFault::StuckOn => {
+                self.clear_alarm(failed, observer);
+                self.raise_alarm(stuck, format!("JET {jet} STUCK ON"), observer);
+            }
+            JetFault::FailedOff => {
+                self.clear_alarm(stuck, observer);
+                self.raise_alarm(failed, format!("JET {jet} FAILED OFF"), observer);
+            }
+            JetFault::Nominal => {
+                self.clear_alarm(stuck, observer);
+                self.clear_alarm(failed, observer);
+            }
+        }
+    }
+
+    /// Every second of flight: the deploy the ballistic trajectory predicts, against the
+    /// parachute envelope (caution) and, under a law with gains, the criteria there
+    /// (warning): α and ω_x as the sensors read them, decaying as ε·K says, except on a
+    /// channel with a jet not nominal, which is not trusted to decay at all.
+    #[cold]
+    #[inline(never)]
+    fn review_predictions<O: Observer + ?Sized>(&mut self, observer: &mut O) {
+        self.next_prediction_ns = crate::integrate::next_grid_point(self.t_ns, PREDICTION_EVERY_NS);
+        let config = self.scenario.config();
+        let Some(deploy) =
+            crate::model::deploy::predict(&self.physics.model, &self.x, config.end.parachute_altitude_m)
+        else {
+            return;
+        };
+        let criteria = &config.criteria;
+        let (mach, q) = (deploy.mach, deploy.dynamic_pressure_pa);
+        let ((mach_low, mach_high), (q_low, q_high)) =
+            (summary::DEPLOY_MACH_RANGE, summary::DEPLOY_DYNAMIC_PRESSURE_RANGE_PA);
+        let outside = !(mach_low..=mach_high).contains(&mach)
+            || !(q_low..=q_high).contains(&q)
+            || criteria.deploy_mach_max.is_some_and(|m| mach > m)
+            || criteria.deploy_dynamic_pressure_max_pa.is_some_and(|m| q > m);
+        if outside && config.end.parachute_altitude_m > 0.0 {
+            let text = format!("CHUTE ENVELOPE: DEPLOY PREDICTED AT MACH {mach:.1}, Q {q:.0} PA");
+            self.raise_alarm(AlarmKind::EnvelopePredicted, text, observer);
+        } else {
+            self.clear_alarm(AlarmKind::EnvelopePredicted, observer);
+        }
+        let Some([alpha_decay, omega_decay]) = self.averaged_decay_per_s else {
+            // A law without gains makes no prediction of its own.
+            self.clear_alarm(AlarmKind::CriteriaPredicted, observer);
+            return;
+        };
+        let trusted = |channel: Channel| {
+            [Polarity::Plus, Polarity::Minus]
+                .iter()
+                .all(|&p| self.physics.jets.fault(channel.jet(p)) == JetFault::Nominal)
+        };
+        let seen = self.sensed();
+        let decay =
+            |rate: f64, channel| if trusted(channel) { (-rate * deploy.time_to_go_s).exp() } else { 1.0 };
+        let alpha = seen.alpha_rad.abs() * decay(alpha_decay, Channel::Transverse);
+        let omega = seen.roll_rate_rad_s.abs() * decay(omega_decay, Channel::Roll);
+        let criteria = &self.scenario.config().criteria;
+        if alpha > criteria.alpha_max_rad || omega > criteria.omega_x_max_rad_s {
+            let text = format!("DEPLOY CRITERIA PREDICTED MISSED: ALPHA {alpha:.3}, OMEGA_X {omega:.3}");
+            self.raise_alarm(AlarmKind::CriteriaPredicted, text, observer);
+        } else {
+            self.clear_alarm(AlarmKind::CriteriaPredicted, observer);
+        }
+    }
+
     /// The state as the sensors read it: what the law sees.
     #[inline]
     pub(crate) fn sensed(&self) -> State {
@@ -1027,8 +1138,15 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
                         Level::Warning,
                         format!("jet {jet} thrust low: {share:.0} % of rated"),
                     );
+                    let text = format!("JET {jet} THRUST LOW ({share:.0} %)");
+                    self.raise_alarm(AlarmKind::JetDegraded(jet), text, observer);
                 }
-                FaultAction::Bias { sensor, offset } => self.sensor_bias.add(sensor, offset),
+                FaultAction::Bias { sensor, offset } => {
+                    self.sensor_bias.add(sensor, offset);
+                    // The redundant sensor reads the truth: the pair disagrees.
+                    let text = format!("{} SENSORS DISAGREE", sensor.name().to_uppercase());
+                    self.raise_alarm(AlarmKind::SensorDisagree(sensor), text, observer);
+                }
                 FaultAction::DensityScale { factor } => {
                     let scale = self.physics.model.density_scale() * factor;
                     self.physics.model.set_density_scale(scale);
@@ -1101,6 +1219,8 @@ fn step_to_end<S: OdeState, D: Dynamics<S>>(
     Ok(end)
 }
 
+#[cfg(test)]
+mod alarm_tests;
 #[cfg(test)]
 mod external_tests;
 #[cfg(test)]

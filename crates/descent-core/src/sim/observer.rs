@@ -118,6 +118,8 @@ pub trait Observer {
     fn law(&mut self, _t_ns: i64, _reply: &LawReply) {}
     /// A malfunction started (after the log lines of what the hardware reports).
     fn malfunction(&mut self, _start: &MalfunctionStart<'_>) {}
+    /// An alarm was raised, acknowledged or cleared (at `t_ns`).
+    fn alarm(&mut self, _t_ns: i64, _alarm: &super::Alarm, _change: super::AlarmChange) {}
 }
 
 /// Observes nothing (the fastest run).
@@ -146,6 +148,9 @@ macro_rules! forward_observer {
         }
         fn malfunction(&mut self, start: &MalfunctionStart<'_>) {
             (**self).malfunction(start)
+        }
+        fn alarm(&mut self, t_ns: i64, alarm: &super::Alarm, change: super::AlarmChange) {
+            (**self).alarm(t_ns, alarm, change)
         }
     };
 }
@@ -188,6 +193,10 @@ impl<A: Observer, B: Observer> Observer for (A, B) {
         self.0.malfunction(start);
         self.1.malfunction(start);
     }
+    fn alarm(&mut self, t_ns: i64, alarm: &super::Alarm, change: super::AlarmChange) {
+        self.0.alarm(t_ns, alarm, change);
+        self.1.alarm(t_ns, alarm, change);
+    }
 }
 
 /// Any number of observers.
@@ -212,5 +221,8 @@ impl<T: Observer> Observer for Vec<T> {
     }
     fn malfunction(&mut self, start: &MalfunctionStart<'_>) {
         self.iter_mut().for_each(|o| o.malfunction(start));
+    }
+    fn alarm(&mut self, t_ns: i64, alarm: &super::Alarm, change: super::AlarmChange) {
+        self.iter_mut().for_each(|o| o.alarm(t_ns, alarm, change));
     }
 }
