@@ -329,6 +329,9 @@ pub struct RunArgs {
     /// Fly these malfunctions of the scenario's library (`descent check` lists them), armed from the start; with --drill they stay hidden until they happen
     #[arg(long, value_name = "ID[,ID...]", value_delimiter = ',', conflicts_with = "replay")]
     pub malfunction: Vec<String>,
+    /// Pause the console at each new warning or caution
+    #[arg(long)]
+    pub pause_on_alarm: bool,
     /// Output flags (used as `descent sim` uses them; the CSV/JSON ones when there is no terminal)
     #[command(flatten)]
     pub output: OutputArgs,
@@ -424,7 +427,7 @@ impl LawArgs {
 impl From<&RunArgs> for ConsoleOptions {
     fn from(args: &RunArgs) -> Self {
         let briefing = if args.drill { Briefing::Drill } else { Briefing::Full };
-        Self { briefing }
+        Self { briefing, pause_on_alarm: args.pause_on_alarm }
     }
 }
 

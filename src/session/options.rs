@@ -38,6 +38,8 @@ pub struct ConsoleOptions {
     /// What the operator is told of the jet faults to come; a drill hides them until they
     /// happen, and the flight ends with a debrief against the law alone.
     pub briefing: descent_scenario::Briefing,
+    /// Pause the flight at each new warning or caution (`--pause-on-alarm`).
+    pub pause_on_alarm: bool,
 }
 
 /// What a campaign asks for.

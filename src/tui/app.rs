@@ -48,6 +48,8 @@ pub enum Action {
     ShorterPulse,
     /// Go back in the flight (10 s, times the count).
     Rewind,
+    /// Acknowledge every alarm (the master alarms go dark).
+    Acknowledge,
     /// Open the prompt for a mark's note, or for `key=value`.
     OpenMark,
     OpenSet,
@@ -280,6 +282,7 @@ impl App {
                 self.count = None;
                 Some(Effect::Rewind { seconds: REWIND_STEP_S * f64::from(count.unwrap_or(1)) })
             }
+            Action::Acknowledge => Some(Effect::Sim(Command::Acknowledge)),
             Action::OpenMark | Action::OpenSet => {
                 let kind = if action == Action::OpenMark { PromptKind::Mark } else { PromptKind::Set };
                 self.prompt = Some(Prompt::new(kind));

@@ -188,6 +188,22 @@ impl Observer for History {
         self.note(seconds(entry.t_ns), entry.level, entry.text.clone());
     }
 
+    /// A warning or caution raised is a log line of its class; one cleared, a line that
+    /// says so (advisories are the engine's own log lines already).
+    fn alarm(&mut self, t_ns: i64, alarm: &descent_core::sim::Alarm, change: descent_core::sim::AlarmChange) {
+        use descent_core::sim::{AlarmChange, AlarmClass};
+        let (level, class) = match alarm.class {
+            AlarmClass::Warning => (Level::Error, "WARNING"),
+            AlarmClass::Caution => (Level::Warning, "CAUTION"),
+            AlarmClass::Advisory => return,
+        };
+        match change {
+            AlarmChange::Raised => self.note(seconds(t_ns), level, format!("{class}: {}", alarm.text)),
+            AlarmChange::Cleared => self.note(seconds(t_ns), Level::Info, format!("cleared: {}", alarm.text)),
+            AlarmChange::Acknowledged => {}
+        }
+    }
+
     fn command(&mut self, t_ns: i64, command: &Command) {
         if let Command::Mark { note } = command {
             self.ticks.push(Tick { time_s: seconds(t_ns), kind: TickKind::Mark(note.clone()) });

@@ -230,7 +230,11 @@ pub const KEY_TABLE: &[HelpRow] = &[
         help: "key=value or rewind SECONDS (Tab completes, Up/Down recall)",
         bindings: &[char(':', Action::OpenSet, FLYING_OR_AFTER)],
     },
-    HelpRow { keys: "m", help: "drop a mark with a note", bindings: &[char('m', Action::OpenMark, FLYING)] },
+    HelpRow {
+        keys: "m / a",
+        help: "drop a mark with a note / acknowledge every alarm",
+        bindings: &[char('m', Action::OpenMark, FLYING), char('a', Action::Acknowledge, FLYING)],
+    },
     HelpRow {
         keys: "z / Z",
         help: "chart window shorter / longer (30 s ... whole flight)",

@@ -351,9 +351,17 @@ impl Console {
             (self.current.flight.sim().stepper().current_step_s() * 1000.0).max(1e-3),
         );
         let compute_start = self.now_s();
+        let alarms_before = self.loud_alarms();
         while self.current.flight.sim().is_running() && self.current.flight.sim().t_ns() < target {
             let goal = target.min(self.current.flight.sim().t_ns().saturating_add(chunk_ns));
             self.current.advance_to(goal);
+            if self.options.pause_on_alarm && self.loud_alarms() > alarms_before {
+                self.app.paused = true;
+                self.pacer.pause();
+                self.meter.reset();
+                self.log(Level::Warning, "paused at a new alarm (--pause-on-alarm): Space resumes");
+                return;
+            }
             if self.now_s() - compute_start > STEP_BUDGET_S {
                 break;
             }
@@ -364,6 +372,12 @@ impl Console {
         let speed = (compute_s > 0.0 && advanced_s > 0.0).then(|| advanced_s / compute_s);
         let dropped = self.pacer.settle(self.now_s(), sim_ns);
         self.meter.frame(self.now_s(), sim_ns, self.pacer.warp(), dropped, speed);
+    }
+
+    /// How many warnings and cautions the flight has raised.
+    fn loud_alarms(&self) -> usize {
+        let alarms = self.current.flight.sim().alarms().list();
+        alarms.iter().filter(|a| a.class != descent_core::sim::AlarmClass::Advisory).count()
     }
 
     fn log(&mut self, level: Level, text: impl Into<String>) {

@@ -17,7 +17,7 @@ use super::prompt::{Prompt, PromptKind};
 use crate::session::Sim;
 use descent_core::control::{JetFault, JetId, ThrusterMode};
 use descent_core::integrate::{StepControl, seconds};
-use descent_core::sim::{EndReason, Level, Status};
+use descent_core::sim::{AlarmClass, EndReason, Level, Status};
 
 /// Colours, or none at all when NO_COLOR is set.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -91,10 +91,19 @@ pub fn draw(frame: &mut Frame, screen: &Screen) {
     let [charts, strip] = Layout::vertical([Constraint::Min(9), Constraint::Length(5)]).areas(left);
     draw_charts(frame, charts, screen);
     draw_strip(frame, strip, screen);
-    let [readouts, jets, log] =
-        Layout::vertical([Constraint::Length(7), Constraint::Length(6), Constraint::Min(3)]).areas(right);
+    let alarms_height = alarm_panel_height(screen.sim.alarms().list().len(), right.height);
+    let [readouts, jets, alarms, log] = Layout::vertical([
+        Constraint::Length(7),
+        Constraint::Length(6),
+        Constraint::Length(alarms_height),
+        Constraint::Min(3),
+    ])
+    .areas(right);
     draw_readouts(frame, readouts, screen);
     draw_jets(frame, jets, screen);
+    if alarms_height > 0 {
+        draw_alarms(frame, alarms, screen);
+    }
     draw_log(frame, log, screen);
     draw_footer(frame, footer, screen);
     if screen.app.help {
@@ -102,6 +111,53 @@ pub fn draw(frame: &mut Frame, screen: &Screen) {
     } else if screen.sim.status() != &Status::Running {
         draw_outcome(frame, screen);
     }
+}
+
+/// The alarm list's rows: one per alarm (up to five) and its border, when the column keeps
+/// five rows of log below it; none without alarms.
+fn alarm_panel_height(alarms: usize, column_height: u16) -> u16 {
+    let room = column_height.saturating_sub(7 + 6 + 5);
+    let wanted = if alarms == 0 { 0 } else { 2 + alarms.min(5) as u16 };
+    if room >= 3 { wanted.min(room) } else { 0 }
+}
+
+/// The alarms, those waiting for an acknowledgement first, then the newest: time, class,
+/// text, and when acknowledged (an unacknowledged warning or caution in its colour).
+fn draw_alarms(frame: &mut Frame, area: Rect, s: &Screen) {
+    let rows = area.height.saturating_sub(2) as usize;
+    let list = s.sim.alarms().list();
+    // Those waiting for an acknowledgement first, warnings before cautions; then the newest.
+    let mut shown: Vec<&descent_core::sim::Alarm> = list.iter().rev().collect();
+    shown.sort_by_key(|a| (a.acknowledged_ns.is_some(), a.class));
+    let lines: Vec<Line> = shown
+        .into_iter()
+        .take(rows)
+        .map(|alarm| {
+            let (tag, color) = match alarm.class {
+                AlarmClass::Warning => ("WARN", Color::Red),
+                AlarmClass::Caution => ("CAUT", Color::Yellow),
+                AlarmClass::Advisory => ("ADV ", Color::DarkGray),
+            };
+            let pending = alarm.acknowledged_ns.is_none();
+            let style =
+                if pending { s.theme.fg(color).add_modifier(Modifier::BOLD) } else { Style::default() };
+            let state = match (alarm.acknowledged_ns, alarm.cleared_ns) {
+                (None, _) => "  NOT ACKNOWLEDGED".to_string(),
+                (Some(_), _) if alarm.class == AlarmClass::Advisory => String::new(),
+                (Some(t), None) => format!("  ack {:.2}", seconds(t)),
+                (Some(t), Some(_)) => format!("  ack {:.2}, cleared", seconds(t)),
+            };
+            Line::from(vec![
+                Span::raw(format!("{:>7.2} ", seconds(alarm.raised_ns))),
+                Span::styled(format!("{tag} {}", alarm.text), style),
+                Span::styled(state, s.theme.fg(Color::DarkGray)),
+            ])
+        })
+        .collect();
+    let more = list.len().saturating_sub(rows);
+    let title =
+        if more > 0 { format!("alarms ({more} more)") } else { "alarms (a acknowledges)".to_string() };
+    frame.render_widget(Paragraph::new(lines).block(Block::bordered().title(title)), area);
 }
 
 fn draw_too_small(frame: &mut Frame, area: Rect) {
@@ -221,6 +277,20 @@ fn draw_header(frame: &mut Frame, area: Rect, s: &Screen) {
     line1.push(10, Span::styled(format!(" {state} "), state_style));
     if s.app.replaying {
         line1.push(9, Span::styled(" REPLAY ", s.theme.highlight(Color::Magenta)));
+    }
+    // The master alarms outrank everything but the state: an operator must see them.
+    let alarms = sim.alarms();
+    if alarms.master(AlarmClass::Warning) {
+        line1.push(
+            10,
+            Span::styled(" MASTER WARNING ", s.theme.highlight(Color::Red).add_modifier(Modifier::BOLD)),
+        );
+    }
+    if alarms.master(AlarmClass::Caution) {
+        line1.push(
+            10,
+            Span::styled(" MASTER CAUTION ", s.theme.highlight(Color::Yellow).add_modifier(Modifier::BOLD)),
+        );
     }
     line1.push(10, Span::raw(format!("  t {:.3} s", sim.time_s())));
     line1.push(6, Span::raw(format!("  H {:.0} m", sim.state().altitude_m)));
@@ -751,6 +821,12 @@ fn draw_footer(frame: &mut Frame, area: Rect, s: &Screen) {
                     (2, "m mark"),
                     (2, "z zoom"),
                 ];
+                let alarms = s.sim.alarms();
+                if alarms.master(AlarmClass::Warning) || alarms.master(AlarmClass::Caution) {
+                    // First on the line while a master alarm is lit: the one key that puts it out.
+                    let style = s.theme.fg(Color::Yellow).add_modifier(Modifier::BOLD);
+                    fitted.push(8, Span::styled(" a acknowledge ", style));
+                }
                 for (priority, hint) in hints {
                     fitted.push(priority, Span::styled(format!(" {hint} "), dim));
                 }

@@ -333,6 +333,24 @@ impl Observer for RerunRecorder {
         self.track.lines.push(line);
     }
 
+    /// Warnings and cautions, raised, acknowledged and cleared, are lines of the log
+    /// (advisories are the engine's own log lines already).
+    fn alarm(&mut self, t_ns: i64, alarm: &descent_core::sim::Alarm, change: descent_core::sim::AlarmChange) {
+        use descent_core::sim::{AlarmChange, AlarmClass};
+        let (level, class) = match alarm.class {
+            AlarmClass::Warning => (Level::Error, "WARNING"),
+            AlarmClass::Caution => (Level::Warning, "CAUTION"),
+            AlarmClass::Advisory => return,
+        };
+        let what = match change {
+            AlarmChange::Raised => "",
+            AlarmChange::Acknowledged => " acknowledged",
+            AlarmChange::Cleared => " cleared",
+        };
+        let text = format!("{class}{what}: {}", alarm.text);
+        self.track.lines.push(Line { t_ns, level, text, mark: false });
+    }
+
     fn command(&mut self, t_ns: i64, command: &Command) {
         if matches!(command, Command::Mark { .. }) {
             self.mark(t_ns, command);

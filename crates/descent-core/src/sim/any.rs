@@ -97,6 +97,12 @@ impl<S: Reconfigurable> AnySim<S> {
     pub fn journal(&self) -> &[JournalEntry] {
         on_model!(self, sim => sim.journal())
     }
+    pub fn alarms(&self) -> &super::Alarms {
+        on_model!(self, sim => sim.alarms())
+    }
+    pub fn malfunction_started_ns(&self, index: usize) -> Option<i64> {
+        on_model!(self, sim => sim.malfunction_started_ns(index))
+    }
     pub fn physics(&self) -> &Physics {
         on_model!(self, sim => sim.physics())
     }

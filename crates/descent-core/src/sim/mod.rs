@@ -1040,7 +1040,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             || criteria.deploy_mach_max.is_some_and(|m| mach > m)
             || criteria.deploy_dynamic_pressure_max_pa.is_some_and(|m| q > m);
         if outside && config.end.parachute_altitude_m > 0.0 {
-            let text = format!("CHUTE ENVELOPE: DEPLOY PREDICTED AT MACH {mach:.1}, Q {q:.0} PA");
+            let text = format!("CHUTE ENVELOPE: MACH {mach:.1}, Q {q:.0} PA AT DEPLOY");
             self.raise_alarm(AlarmKind::EnvelopePredicted, text, observer);
         } else {
             self.clear_alarm(AlarmKind::EnvelopePredicted, observer);
@@ -1062,7 +1062,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         let omega = seen.roll_rate_rad_s.abs() * decay(omega_decay, Channel::Roll);
         let criteria = &self.scenario.config().criteria;
         if alpha > criteria.alpha_max_rad || omega > criteria.omega_x_max_rad_s {
-            let text = format!("DEPLOY CRITERIA PREDICTED MISSED: ALPHA {alpha:.3}, OMEGA_X {omega:.3}");
+            let text = format!("DEPLOY CRITERIA MISS: ALPHA {alpha:.3}, OMEGA_X {omega:.3}");
             self.raise_alarm(AlarmKind::CriteriaPredicted, text, observer);
         } else {
             self.clear_alarm(AlarmKind::CriteriaPredicted, observer);
