@@ -5,6 +5,10 @@
 
 use super::{Model, State};
 
+/// The parachute envelope that real decelerators need (docs/model.md section 10).
+pub const DEPLOY_MACH_RANGE: (f64, f64) = (1.1, 2.2);
+pub const DEPLOY_DYNAMIC_PRESSURE_RANGE_PA: (f64, f64) = (250.0, 850.0);
+
 /// The predictor's step (s): 2 s keeps a prediction to about 60 right-hand sides on the
 /// paper's 150 s descent; halving it moves the predicted Mach by under 1e-4.
 pub const PREDICTION_STEP_S: f64 = 2.0;

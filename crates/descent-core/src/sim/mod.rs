@@ -1034,7 +1034,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         let criteria = &config.criteria;
         let (mach, q) = (deploy.mach, deploy.dynamic_pressure_pa);
         let ((mach_low, mach_high), (q_low, q_high)) =
-            (summary::DEPLOY_MACH_RANGE, summary::DEPLOY_DYNAMIC_PRESSURE_RANGE_PA);
+            (crate::model::deploy::DEPLOY_MACH_RANGE, crate::model::deploy::DEPLOY_DYNAMIC_PRESSURE_RANGE_PA);
         let outside = !(mach_low..=mach_high).contains(&mach)
             || !(q_low..=q_high).contains(&q)
             || criteria.deploy_mach_max.is_some_and(|m| mach > m)

@@ -33,9 +33,7 @@ impl Criterion {
     }
 }
 
-/// The parachute envelope that real decelerators need (docs/model.md section 10).
-pub const DEPLOY_MACH_RANGE: (f64, f64) = (1.1, 2.2);
-pub const DEPLOY_DYNAMIC_PRESSURE_RANGE_PA: (f64, f64) = (250.0, 850.0);
+pub use crate::model::deploy::{DEPLOY_DYNAMIC_PRESSURE_RANGE_PA, DEPLOY_MACH_RANGE};
 
 /// The end-of-run report.
 #[derive(Clone, Debug, PartialEq, Serialize)]
