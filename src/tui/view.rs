@@ -142,7 +142,7 @@ fn draw_alarms(frame: &mut Frame, area: Rect, s: &Screen) {
             let style =
                 if pending { s.theme.fg(color).add_modifier(Modifier::BOLD) } else { Style::default() };
             let state = match (alarm.acknowledged_ns, alarm.cleared_ns) {
-                (None, _) => "  NOT ACKNOWLEDGED".to_string(),
+                (None, _) => "  unack".to_string(),
                 (Some(_), _) if alarm.class == AlarmClass::Advisory => String::new(),
                 (Some(t), None) => format!("  ack {:.2}", seconds(t)),
                 (Some(t), Some(_)) => format!("  ack {:.2}, cleared", seconds(t)),
