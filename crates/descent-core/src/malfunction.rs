@@ -275,6 +275,33 @@ mod tests {
     }
 
     #[test]
+    fn conditions_and_actions_read_as_the_scenario_files_write_them() {
+        let condition =
+            Condition { quantity: Quantity::AltitudeM, comparison: Comparison::Below, threshold: 20000.0 };
+        assert_eq!(condition.describe(), "altitude_m < 20000");
+        let described: Vec<String> = [
+            FaultAction::FailOff(JetId::RollMinus),
+            FaultAction::StuckOn(JetId::TransversePlus),
+            FaultAction::Degrade { jet: JetId::RollPlus, factor: 0.4 },
+            FaultAction::Bias { sensor: Sensor::OmegaXRadS, offset: -0.02 },
+            FaultAction::DensityScale { factor: 1.3 },
+        ]
+        .iter()
+        .map(FaultAction::describe)
+        .collect();
+        assert_eq!(
+            described,
+            [
+                "roll- fails off",
+                "transverse+ sticks on",
+                "roll+ thrust x0.4",
+                "omega_x_rad_s reads -0.02 off",
+                "density x1.3"
+            ]
+        );
+    }
+
+    #[test]
     fn a_bias_moves_only_what_the_sensors_read() {
         let x = State { alpha_rad: 0.1, roll_rate_rad_s: 0.2, altitude_m: 5.0, ..State::default() };
         let mut bias = SensorBias::default();
