@@ -143,6 +143,22 @@ fn the_operator_cannot_restore_a_jet_a_non_recoverable_malfunction_broke() {
     assert!(sim.apply(restore(JetId::RollPlus), &mut memory).is_err(), "still broken");
 }
 
+/// Every jet, not only the first of the bank, stays broken (cargo-mutants: `1 << index`
+/// turned into `1 >> index` locked roll+ alone and survived the test above).
+#[test]
+fn each_jet_a_non_recoverable_malfunction_broke_stays_broken() {
+    for jet in JetId::ALL {
+        let mut broken =
+            malfunction("broken", Trigger::At { at_ns: ticks(1.0) }, vec![FaultAction::FailOff(jet)]);
+        broken.recoverable = false;
+        let mut sim = PaperSim::new(flying(vec![broken], short));
+        sim.advance_to(ticks(2.0), &mut ());
+        let refused = sim.apply(Command::SetJetFault { jet, fault: JetFault::Nominal }, &mut ());
+        assert!(matches!(refused, Err(CommandError::NotRecoverable)), "{jet}");
+        assert_eq!(sim.jets().fault(jet), JetFault::FailedOff, "{jet}");
+    }
+}
+
 #[test]
 fn a_sensor_bias_moves_what_the_law_reads_and_not_the_truth() {
     let bias = 0.05;
