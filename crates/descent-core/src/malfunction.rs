@@ -207,6 +207,13 @@ impl SensorBias {
         self.alpha_rad == 0.0 && self.omega_x_rad_s == 0.0
     }
 
+    /// `x` as the sensors read it; `x` itself, untouched, without a bias (adding 0.0 would
+    /// turn a −0.0 into +0.0).
+    #[inline]
+    pub fn applied_to(&self, x: &State) -> State {
+        if self.is_zero() { *x } else { self.seen(x) }
+    }
+
     /// `x` as the sensors read it.
     #[inline]
     pub fn seen(&self, x: &State) -> State {

@@ -1072,7 +1072,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
     /// The state as the sensors read it: what the law sees.
     #[inline]
     pub(crate) fn sensed(&self) -> State {
-        if self.sensor_bias.is_zero() { self.x } else { self.sensor_bias.seen(&self.x) }
+        self.sensor_bias.applied_to(&self.x)
     }
 
     /// The tick each of the flight's malfunctions started at (None: not yet).
@@ -1083,6 +1083,10 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
     /// Starts the malfunctions due now; whether any did.
     fn start_due_malfunctions<O: Observer + ?Sized>(&mut self, observer: &mut O) -> bool {
         let list = self.scenario.config().malfunctions.clone();
+        if list.is_empty() {
+            // Nothing armed (most flights): no truth to assemble at every control period.
+            return false;
+        }
         let mut started = false;
         loop {
             let mach = self.physics.model.mach(&self.x);

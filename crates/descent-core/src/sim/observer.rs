@@ -51,7 +51,7 @@ impl Sample {
 
     /// The state as the sensors read it (the truth when no bias is in force).
     pub fn sensed(&self) -> State {
-        if self.sensor_bias.is_zero() { self.state } else { self.sensor_bias.seen(&self.state) }
+        self.sensor_bias.applied_to(&self.state)
     }
 }
 
