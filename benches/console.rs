@@ -44,6 +44,7 @@ fn frame_benchmarks(c: &mut Criterion) {
                     theme: Theme { color: true },
                     debrief: None,
                     law: None,
+                    deploy_call_left_s: None,
                 };
                 terminal.draw(|frame| view::draw(frame, black_box(&screen))).unwrap();
             })

@@ -62,6 +62,7 @@ pub fn dispatch(cli: Cli) -> Result<Outcome, Failure> {
                 None => headless::replay(scenario, replayer, &output),
             }
         }
+        Some(Command::Debrief(args)) => crate::run::debrief::run(&args.journal, args.json),
         Some(Command::Mc(args)) => {
             let law = law_options(&args.law)?;
             let scenario = load_with_law(&args.scenario.scenario, &args.scenario.set, &law)?;

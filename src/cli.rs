@@ -47,6 +47,9 @@ pub enum Command {
     /// Re-run a console flight's journal headless, to a bit-identical result
     #[command(after_help = EXIT_CODES)]
     Replay(ReplayArgs),
+    /// The scored debrief of a console flight's journal (flown again headless), checked against the one the console saved
+    #[command(after_help = DEBRIEF_HELP)]
+    Debrief(DebriefArgs),
     /// Monte Carlo campaign over the scenario's [dispersions]
     #[command(after_help = MC_HELP)]
     Mc(McArgs),
@@ -358,6 +361,28 @@ pub struct ReplayArgs {
     /// Fly it again with the external law CMD in the loop and report the first period whose demand differs from the journal's, bit for bit (exit 0 when every demand matched, 1 when one differs)
     #[arg(long, value_name = "CMD")]
     pub verify_law: Option<String>,
+}
+
+const DEBRIEF_HELP: &str = "\
+For each malfunction the flight flew: its cue (the first caution or warning at or after its start), the
+acknowledgement and the first corrective command with their latencies, and whether the response the
+library expects was met; the go/no-go call against the truth at deploy; the flight against the same
+flight flown by the law alone; a score out of 100 with the rule behind every deduction (docs/rehearsal.md).
+
+Exit codes:
+  0    the debrief was made (and matches the one the journal saved, if it saved one)
+  2    the journal cannot be read or its scenario does not load
+  3    the journal does not replay, or the debrief differs from the one it saved
+  130  interrupted";
+
+#[derive(Debug, Args)]
+pub struct DebriefArgs {
+    /// A journal written by the console (*.journal.toml)
+    #[arg(value_name = "JOURNAL")]
+    pub journal: PathBuf,
+    /// Print the debrief as a JSON object
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Debug, Args)]

@@ -460,3 +460,81 @@ fn an_external_law_flies_the_same_flight_at_x1_and_at_x100() {
     }
     assert_eq!(ends[0], ends[1], "the same end at x1 and x100");
 }
+
+/// The deploy call on `bakry2022-averaging` (whose own flight raises no caution or warning):
+/// an armed jet failure lights MASTER CAUTION at its time and not before, the console stops
+/// at 15 km and asks, `g` answers and the flight flies on; the call is journaled, the
+/// console's debrief is saved in the journal and `descent debrief` makes the same one, and
+/// the journal replays bit for bit.
+#[test]
+fn the_console_asks_for_the_deploy_call_and_its_debrief_is_the_journals() {
+    if !tmux_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let pane = Pane::start(
+        &format!("descent-call-{}", std::process::id()),
+        dir.path(),
+        120,
+        40,
+        &console_command(dir.path(), "bakry2022-averaging --malfunction roll-minus-off"),
+    );
+    let start = pane.wait_for("the console running", |s| s.contains("RUNNING") && s.contains("loaded"));
+    assert!(!start.contains("MASTER CAUTION"), "nothing lit before the failure at 30 s:\n{start}");
+    pane.keys(&["+", "+", "+", "+"]);
+    let lit = pane.wait_for("the caution", |s| s.contains("MASTER CAUTION"));
+    assert!(header_time(&lit) >= 30.0, "not before its trigger:\n{lit}");
+    pane.keys(&["a"]);
+    let asked =
+        pane.wait_for("the deploy question", |s| s.contains("DEPLOY: go / no-go?") && s.contains("PAUSED"));
+    assert!(!asked.contains("MASTER CAUTION"), "acknowledged:\n{asked}");
+    let asked_at = header_time(&asked);
+    std::thread::sleep(Duration::from_millis(700));
+    assert_eq!(header_time(&pane.capture()), asked_at, "the flight waits for the call");
+    pane.keys(&["g"]);
+    pane.wait_for("the debrief", |s| s.contains("DEPLOYED") && s.contains("score "));
+    pane.keys(&["q"]);
+    assert_eq!(wait_for_file(&dir.path().join("exit.txt")).trim(), "0");
+    let after = pane.capture_history();
+    let printed = after.lines().find(|l| l.starts_with("score ")).expect("the score printed").to_string();
+
+    let journal = dir.path().join("run.journal.toml");
+    let text = std::fs::read_to_string(&journal).unwrap();
+    assert!(text.contains("action = \"go_no_go\"\ncall = \"go\""), "{text}");
+    assert!(text.contains("[debrief]"), "{text}");
+    let debrief = Command::new(binary()).arg("debrief").arg(&journal).output().unwrap();
+    let (stdout, stderr) =
+        (String::from_utf8_lossy(&debrief.stdout), String::from_utf8_lossy(&debrief.stderr));
+    assert!(debrief.status.success(), "{stderr}");
+    assert!(stderr.contains("matches the debrief the console saved in the journal, bit for bit"), "{stderr}");
+    assert!(stdout.lines().any(|l| l == printed), "{printed} in\n{stdout}");
+    assert!(stdout.contains("go/no-go: asked at") && stdout.contains(", go at "), "{stdout}");
+    let replay = Command::new(binary()).arg("replay").arg(&journal).arg("--no-record").output().unwrap();
+    let said = String::from_utf8_lossy(&replay.stderr);
+    assert!(said.contains("matches the journal's flight bit for bit"), "{said}");
+}
+
+/// Without an answer the question times out and the flight flies on with no call.
+#[test]
+fn an_unanswered_deploy_call_times_out_and_the_flight_flies_on() {
+    if !tmux_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let pane = Pane::start(
+        &format!("descent-nocall-{}", std::process::id()),
+        dir.path(),
+        120,
+        40,
+        &console_command(dir.path(), "bakry2022-averaging --set rehearsal.go_no_go_timeout_s=1"),
+    );
+    pane.wait_for("the console running", |s| s.contains("RUNNING"));
+    pane.keys(&["+", "+", "+", "+", "+", "+"]);
+    pane.wait_for("the question", |s| s.contains("DEPLOY: go / no-go?"));
+    let ended = pane.wait_for("the end", |s| s.contains("DEPLOYED") && s.contains("score "));
+    assert!(ended.contains("no go/no-go call"), "{ended}");
+    pane.keys(&["q"]);
+    wait_for_file(&dir.path().join("exit.txt"));
+    let text = std::fs::read_to_string(dir.path().join("run.journal.toml")).unwrap();
+    assert!(!text.contains("action = \"go_no_go\""), "no call journaled:\n{text}");
+}

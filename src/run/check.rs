@@ -147,11 +147,11 @@ fn describe_malfunctions(out: &mut String, s: &Scenario) {
         let _ = writeln!(out, "  {}: {}", m.id, entry.title);
         let _ = writeln!(out, "      {}: {}{recoverable}", entry.trigger_text(library), actions.join(", "));
         let mut expected = Vec::new();
-        if let Some(seconds) = entry.expect.ack_within_s {
+        if let Some(seconds) = m.expect.ack_within_s {
             expected.push(format!("acknowledge within {seconds} s"));
         }
-        if let Some((command, seconds)) = &entry.expect.command {
-            expected.push(format!("`{command}` within {seconds} s"));
+        if let Some(command) = &m.expect.command {
+            expected.push(format!("`{}` within {} s", command.text(), command.within_s));
         }
         if !expected.is_empty() {
             let _ = writeln!(out, "      expected: {}", expected.join(", "));

@@ -1,5 +1,5 @@
 //! The headless front ends, one file per subcommand: `sim` and `replay` (headless),
-//! `check`, `compare`, `mc` (campaign), `sweep`, `study truth`, and the text of `scenarios` (report).
+//! `check`, `compare`, `debrief`, `mc` (campaign), `sweep`, `study truth`, and the text of `scenarios` (report).
 //! Each takes a loaded scenario and option structs, flies through the session layer's
 //! `Flight`, and returns an `Outcome`.
 
@@ -8,6 +8,7 @@ pub mod campaign_report;
 pub mod check;
 pub mod compare;
 pub mod compare_models;
+pub mod debrief;
 pub mod envelope;
 pub mod headless;
 pub mod law_check;

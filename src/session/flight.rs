@@ -75,6 +75,10 @@ pub struct Flight<V: Observer = ()> {
     law: Option<LawHandle>,
     /// What checking a law against a replayed journal's tape found (`replay --verify-law`).
     verification: Option<Arc<Mutex<Verification>>>,
+    /// Stop at the step that asks for the go/no-go call (a console waiting for it).
+    holds_for_call: bool,
+    /// The scored debrief, for the journal and the recordings at the finish.
+    debrief: Option<descent_scenario::journal::JournalDebrief>,
 }
 
 impl<V: Observer> Flight<V> {
@@ -91,7 +95,27 @@ impl<V: Observer> Flight<V> {
             rewinds: 0,
             law: None,
             verification: None,
+            holds_for_call: false,
+            debrief: None,
         }
+    }
+
+    /// Stops the flight at the step that asks for the go/no-go call (not while a journal is
+    /// replayed: its call, or its silence, is in the journal).
+    pub fn holding_for_call(mut self) -> Self {
+        self.holds_for_call = true;
+        self
+    }
+
+    /// Whether the flight stands where it asked for the go/no-go call, unanswered.
+    pub fn awaits_call(&self) -> bool {
+        self.sim.go_no_go().awaits_at(self.sim.t_ns())
+    }
+
+    /// The scored debrief of the ended flight, kept in its journal and recordings when it
+    /// finishes.
+    pub fn set_debrief(&mut self, debrief: descent_scenario::journal::JournalDebrief) {
+        self.debrief = Some(debrief);
     }
 
     /// Checks `law` against the replayed journal's tape: the law is asked every period and
@@ -202,12 +226,17 @@ impl<V: Observer> Flight<V> {
             if let Some(next) = self.replayer.as_ref().and_then(Replayer::next_tick) {
                 goal = goal.min(next);
             }
+            let holding = self.holds_for_call && self.replayer.is_none();
+            self.sim.stop_at_call(holding);
             let mut feed = (&mut self.view, &mut self.recorders);
             self.sim.advance_to(goal, &mut feed);
             self.apply_due()?;
             self.check_outputs();
             if self.sim.is_running() && interrupt.requested() {
                 self.interrupt();
+            }
+            if holding && self.awaits_call() {
+                break;
             }
         }
         self.check_nothing_left_to_replay()?;
@@ -301,11 +330,18 @@ impl<V: Observer> Flight<V> {
         }
         if let Some(file) = &mut self.journal {
             file.journal.expected = Some(Expected::of(&summary));
+            file.journal.debrief = self.debrief.clone();
         }
         self.write_journal();
         if let Some(text) = self.journal.as_ref().and_then(|file| file.journal.to_toml().ok()) {
             for recorder in &mut self.recorders {
                 recorder.attach_document("journal", &text);
+            }
+        }
+        if let Some(debrief) = &self.debrief {
+            let table = debrief.table.join("\n");
+            for recorder in &mut self.recorders {
+                recorder.attach_document("debrief", &table);
             }
         }
         let mut output_error = None;

@@ -21,12 +21,19 @@ pub fn load_scenario(argument: &str, set: &[String]) -> Result<Scenario, Failure
 
 /// Reads a journal file and the scenario it flew.
 pub fn load_journal(path: &Path) -> Result<(Scenario, Replayer), Failure> {
+    let (journal, scenario) = read_journal(path)?;
+    let replayer =
+        journal.replayer().map_err(|e| Failure::setup(anyhow::anyhow!("{}: {e}", path.display())))?;
+    Ok((scenario, replayer))
+}
+
+/// Reads a journal file, and the scenario its flight started with.
+pub fn read_journal(path: &Path) -> Result<(Journal, Scenario), Failure> {
     let fail = |e: &dyn std::fmt::Display| Failure::setup(anyhow::anyhow!("{}: {e}", path.display()));
     let text = descent_scenario::read_input(path).map_err(|e| fail(&format!("cannot read: {e}")))?;
     let journal = Journal::from_toml(&text).map_err(|e| fail(&e))?;
     let scenario = journal_scenario(&journal).map_err(|e| fail(&e.error))?;
-    let replayer = journal.replayer().map_err(|e| fail(&e))?;
-    Ok((scenario, replayer))
+    Ok((journal, scenario))
 }
 
 /// The scenario a journal's flight started with: its text with its overrides and, for a

@@ -6,7 +6,7 @@ use super::prompt::{Edit, Prompt, PromptKind};
 use crate::session::Sim;
 use descent_core::control::{ControlMode, JetId, Parameter};
 use descent_core::integrate::{Method, StepControl, ticks};
-use descent_core::sim::Command;
+use descent_core::sim::{Call, Command};
 use descent_scenario::{KeyPath, Override, set_value};
 
 /// How far `b` goes back without a count (s of sim time).
@@ -50,6 +50,8 @@ pub enum Action {
     Rewind,
     /// Acknowledge every alarm (the master alarms go dark).
     Acknowledge,
+    /// Answer the deploy go/no-go call.
+    Call(Call),
     /// Open the prompt for a mark's note, or for `key=value`.
     OpenMark,
     OpenSet,
@@ -91,6 +93,8 @@ pub enum Effect {
     Restart,
     WriteScenario,
     TakeOver,
+    /// The answer to the deploy go/no-go call: applied, and the flight flies on.
+    Call(Call),
     /// The operator's quit (the flight ends as `quit`).
     Quit,
     /// Ctrl-C (the flight ends as `interrupted`).
@@ -146,6 +150,8 @@ pub struct App {
     pub paused: bool,
     pub replaying: bool,
     pub quitting: bool,
+    /// The deploy go/no-go question is open: the console's clock (s) when it was asked.
+    pub deploy_call: Option<f64>,
 }
 
 impl Default for App {
@@ -166,6 +172,7 @@ impl Default for App {
             paused: false,
             replaying: false,
             quitting: false,
+            deploy_call: None,
         }
     }
 }
@@ -283,6 +290,7 @@ impl App {
                 Some(Effect::Rewind { seconds: REWIND_STEP_S * f64::from(count.unwrap_or(1)) })
             }
             Action::Acknowledge => Some(Effect::Sim(Command::Acknowledge)),
+            Action::Call(call) => Some(Effect::Call(call)),
             Action::OpenMark | Action::OpenSet => {
                 let kind = if action == Action::OpenMark { PromptKind::Mark } else { PromptKind::Set };
                 self.prompt = Some(Prompt::new(kind));

@@ -17,6 +17,8 @@ pub enum Context {
     QuitQuestion,
     /// The help is shown: any key closes it.
     Help,
+    /// The flight asks `DEPLOY: go / no-go?` (paused): `g` or `n` answers.
+    DeployCall,
     /// The flight has ended (the outcome panel).
     Outcome,
     /// A journal is being replayed (paused or not) until the operator takes over.
@@ -26,10 +28,11 @@ pub enum Context {
 }
 
 impl Context {
-    pub const ALL: [Context; 7] = [
+    pub const ALL: [Context; 8] = [
         Context::Prompt,
         Context::QuitQuestion,
         Context::Help,
+        Context::DeployCall,
         Context::Outcome,
         Context::Replay,
         Context::Paused,
@@ -44,6 +47,8 @@ impl Context {
             Context::QuitQuestion
         } else if app.help {
             Context::Help
+        } else if app.deploy_call.is_some() && !ended {
+            Context::DeployCall
         } else if ended {
             Context::Outcome
         } else if app.replaying {
@@ -69,6 +74,7 @@ impl Context {
         match self {
             Context::Replay => Some(TAKE_OVER_FIRST),
             Context::Outcome => Some(FLIGHT_ENDED),
+            Context::DeployCall => Some(CALL_FIRST),
             _ => None,
         }
     }
@@ -76,6 +82,12 @@ impl Context {
 
 /// What the key line says of a flight key once the flight has ended.
 pub const FLIGHT_ENDED: &str = "the flight has ended: b goes back into it, R flies it again, q quits";
+
+/// What the key line says of a key while the flight waits for the deploy call.
+pub const CALL_FIRST: &str = "DEPLOY: go / no-go? answer first: g go, n no-go";
+
+/// What `g` and `n` say when no deploy call is asked.
+const NOT_ASKED: &str = "g and n answer the deploy go/no-go call when the flight asks for it";
 
 /// A key as the table names it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -117,12 +129,12 @@ pub struct HelpRow {
     pub bindings: &'static [Binding],
 }
 
-use Context::{Flying, Help, Outcome, Paused, Prompt, QuitQuestion, Replay};
+use Context::{DeployCall, Flying, Help, Outcome, Paused, Prompt, QuitQuestion, Replay};
 
 const WATCHING: &[Context] = &[Replay, Paused, Flying];
 const FLYING: &[Context] = &[Paused, Flying];
 const FLYING_OR_AFTER: &[Context] = &[Outcome, Paused, Flying];
-const VIEWING: &[Context] = &[Outcome, Replay, Paused, Flying];
+const VIEWING: &[Context] = &[DeployCall, Outcome, Replay, Paused, Flying];
 
 const fn bind(key: Key, action: Action, contexts: &'static [Context]) -> Binding {
     Binding { key, action, contexts, elsewhere: None }
@@ -233,7 +245,28 @@ pub const KEY_TABLE: &[HelpRow] = &[
     HelpRow {
         keys: "m / a",
         help: "drop a mark with a note / acknowledge every alarm",
-        bindings: &[char('m', Action::OpenMark, FLYING), char('a', Action::Acknowledge, FLYING)],
+        bindings: &[
+            char('m', Action::OpenMark, FLYING),
+            char('a', Action::Acknowledge, &[DeployCall, Paused, Flying]),
+        ],
+    },
+    HelpRow {
+        keys: "g / n",
+        help: "deploy: go / no-go, when the flight asks (they do nothing else)",
+        bindings: &[
+            Binding {
+                key: Key::Char('g'),
+                action: Action::Call(descent_core::sim::Call::Go),
+                contexts: &[DeployCall],
+                elsewhere: Some(NOT_ASKED),
+            },
+            Binding {
+                key: Key::Char('n'),
+                action: Action::Call(descent_core::sim::Call::NoGo),
+                contexts: &[DeployCall],
+                elsewhere: Some(NOT_ASKED),
+            },
+        ],
     },
     HelpRow {
         keys: "z / Z",
@@ -265,7 +298,7 @@ pub const KEY_TABLE: &[HelpRow] = &[
         keys: "q q",
         help: "quit: q asks, q or y confirms (recording and journal kept)",
         bindings: &[
-            char('q', Action::Quit, &[QuitQuestion, Outcome, Replay, Paused, Flying]),
+            char('q', Action::Quit, &[QuitQuestion, DeployCall, Outcome, Replay, Paused, Flying]),
             char('y', Action::Quit, &[QuitQuestion]),
             char('Y', Action::Quit, &[QuitQuestion]),
         ],
@@ -361,6 +394,10 @@ mod tests {
             }
             Context::QuitQuestion => app.confirm_quit = true,
             Context::Help => app.help = true,
+            Context::DeployCall => {
+                app.paused = true;
+                app.deploy_call = Some(0.0);
+            }
             Context::Outcome => return (app, true),
             Context::Replay => app.replaying = true,
             Context::Paused => app.paused = true,

@@ -27,7 +27,7 @@ use crate::session::options::{ConsoleOptions, OutputOptions};
 use crate::session::outputs::{self, RecordByDefault};
 use crate::session::{Debrief, Failure, Flight, Interrupt, Outcome, interrupt, journal_scenario, print, say};
 use app::{Action, App, Effect};
-use descent_core::sim::Level;
+use descent_core::sim::{Command, Level};
 use descent_core::sim::{Expected, Replayer};
 use descent_scenario::{Briefing, Scenario};
 use history::{History, Tick, TickKind};
@@ -73,7 +73,7 @@ pub fn run(
     } else if ratatui::try_restore().is_err() {
         // The terminal is gone or refuses; there is nothing more to restore.
     }
-    let summary = console.finish();
+    let (summary, debrief) = console.finish();
     // A terminal that failed mid-flight (it went away) ends the flight like a quit: the
     // recording and journal are kept; there may be nobody left to tell.
     if let Err(e) = result {
@@ -81,7 +81,7 @@ pub fn run(
     }
     // Stdout may have gone with the terminal; the journal and recording are written.
     let _nobody_to_tell = print(&summary.to_string());
-    if let Some(debrief) = console.final_debrief(&summary) {
+    if let Some(debrief) = debrief {
         let _nobody_to_tell = print(&debrief.to_string());
     }
     for note in console.notes() {
@@ -183,7 +183,8 @@ impl ConsoleFlight {
         );
         let history = fresh_history(&opening);
         let mut flight = Flight::new(scenario, history, outputs.recorders)
-            .journaled(journal_path, jiff::Timestamp::now().to_string());
+            .journaled(journal_path, jiff::Timestamp::now().to_string())
+            .holding_for_call();
         if let Some(replayer) = replayer {
             flight = flight.replaying(replayer);
         }
@@ -235,8 +236,14 @@ impl ConsoleFlight {
         })
     }
 
-    /// Ends the flight where it stands, writes the journal and closes the recorders.
-    fn finish(&mut self) -> descent_core::sim::Summary {
+    /// Ends the flight where it stands, works out its debrief (unless `known`: the one the
+    /// outcome panel showed), writes the journal and closes the recorders.
+    fn finish(&mut self, known: Option<Debrief>) -> (descent_core::sim::Summary, Option<Debrief>) {
+        self.flight.interrupt();
+        let debrief = known.or_else(|| self.debrief());
+        if let Some(debrief) = &debrief {
+            self.flight.set_debrief(debrief.record());
+        }
         let finished = self.flight.finish();
         if let Some(e) = finished.output_error {
             self.notes.push(format!("writing output: {e}"));
@@ -252,7 +259,14 @@ impl ConsoleFlight {
                 path.display()
             ));
         }
-        finished.summary
+        (finished.summary, debrief)
+    }
+
+    /// The scored debrief of the ended flight: the flight beside the same flight (as it
+    /// started, from its journal) flown by the law alone.
+    fn debrief(&self) -> Option<Debrief> {
+        let initial = self.flight.journal().map(journal_scenario)?.ok()?;
+        Some(Debrief::of(&initial, self.flight.sim()))
     }
 }
 
@@ -320,8 +334,9 @@ impl Console {
                 self.app.replaying = false;
             }
             if self.debrief.is_none() && !self.current.flight.sim().is_running() {
-                self.debrief = self.debrief_of(self.current.flight.sim().summary());
+                self.debrief = self.current.debrief();
             }
+            self.review_deploy_call();
             // SIGTERM/SIGHUP, or a terminal that went away: close down cleanly.
             if terminal::hung_up() || self.input.disconnected() {
                 self.terminal_gone = true;
@@ -355,6 +370,10 @@ impl Console {
         while self.current.flight.sim().is_running() && self.current.flight.sim().t_ns() < target {
             let goal = target.min(self.current.flight.sim().t_ns().saturating_add(chunk_ns));
             self.current.advance_to(goal);
+            if self.current.flight.awaits_call() {
+                // The flight asks for the deploy call: the question opens this frame.
+                break;
+            }
             if self.options.pause_on_alarm && self.loud_alarms() > alarms_before {
                 self.app.paused = true;
                 self.pacer.pause();
@@ -440,6 +459,14 @@ impl Console {
                 self.current.replay_expected = None;
                 self.log(Level::Info, "operator took over from the journal");
             }
+            Effect::Call(call) => match self.current.flight.apply(Command::GoNoGo(call)) {
+                Ok(()) => {
+                    self.app.deploy_call = None;
+                    self.app.say(format!("deploy call: {}; flying on", call.name()));
+                    self.resume();
+                }
+                Err(e) => self.refuse(format!("refused: {e}")),
+            },
             Effect::Quit => self.current.flight.quit(),
             Effect::Interrupt => self.current.flight.interrupt(),
             Effect::Refused(why) => self.refuse(why),
@@ -524,7 +551,7 @@ impl Console {
                 return;
             }
         };
-        self.current.finish();
+        self.current.finish(self.debrief.take());
         self.finished_notes.append(&mut self.current.notes);
         let mut output = self.output.clone();
         if let Some(path) = &output.recording.record {
@@ -556,23 +583,41 @@ impl Console {
         }
     }
 
-    /// The debrief of a drill or a campaign case's flight that ended with `operator`: the
-    /// same case flown by the law alone beside it; none for other flights.
-    fn debrief_of(&self, operator: descent_core::sim::Summary) -> Option<Debrief> {
-        if self.options.briefing == Briefing::Full && self.current.flight.sim().scenario().case.is_none() {
-            return None;
+    /// Opens the deploy go/no-go question where the flight stopped to ask it (pausing the
+    /// flight), and closes it when answered, gone (a rewind before it, the end) or timed
+    /// out: then the flight flies on without a call.
+    fn review_deploy_call(&mut self) {
+        let flight = &self.current.flight;
+        let timeout_s = flight.sim().config().rehearsal.go_no_go_timeout_s;
+        match self.app.deploy_call {
+            None if flight.awaits_call() && !self.app.replaying => {
+                self.app.deploy_call = Some(self.now_s());
+                self.app.paused = true;
+                self.pacer.pause();
+                self.meter.reset();
+                let text = format!("DEPLOY: go / no-go? g go, n no-go (the flight waits {timeout_s:.0} s)");
+                self.log(Level::Warning, text);
+            }
+            Some(_) if !flight.sim().is_running() || !flight.sim().go_no_go().is_pending() => {
+                self.app.deploy_call = None;
+            }
+            Some(asked_s) if self.now_s() - asked_s >= timeout_s => {
+                self.app.deploy_call = None;
+                self.log(
+                    Level::Warning,
+                    format!("no go/no-go call within {timeout_s:.0} s: the flight flies on"),
+                );
+                self.resume();
+            }
+            _ => {}
         }
-        let initial = self.initial_scenario().ok()?;
-        Some(Debrief::of(&initial, operator))
     }
 
-    /// The debrief to print after the flight's final `summary` (the law's flight is flown
-    /// only if the flight ended before it was).
-    fn final_debrief(&self, summary: &descent_core::sim::Summary) -> Option<Debrief> {
-        match &self.debrief {
-            Some(d) => Some(Debrief { operator: summary.clone(), law_alone: d.law_alone.clone() }),
-            None => self.debrief_of(summary.clone()),
-        }
+    /// Flies on from where the flight stands.
+    fn resume(&mut self) {
+        self.app.paused = false;
+        let (now, t) = (self.now_s(), self.current.flight.sim().t_ns());
+        self.pacer.resume(now, t);
     }
 
     fn screen(&self) -> Screen<'_> {
@@ -586,13 +631,17 @@ impl Console {
             theme: self.theme,
             debrief: self.debrief.as_ref(),
             law: self.current.flight.law().map(law_label),
+            deploy_call_left_s: self.app.deploy_call.map(|asked_s| {
+                let timeout_s = self.current.flight.sim().config().rehearsal.go_no_go_timeout_s;
+                (timeout_s - (self.now_s() - asked_s)).max(0.0)
+            }),
         }
     }
 
-    fn finish(&mut self) -> descent_core::sim::Summary {
-        let summary = self.current.finish();
+    fn finish(&mut self) -> (descent_core::sim::Summary, Option<Debrief>) {
+        let finished = self.current.finish(self.debrief.take());
         self.finished_notes.append(&mut self.current.notes);
-        summary
+        finished
     }
 
     fn notes(&self) -> &[String] {

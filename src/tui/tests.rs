@@ -33,6 +33,19 @@ fn render(
     flight: &History,
     theme: Theme,
 ) -> Terminal<TestBackend> {
+    render_asking(width, height, app, sim, flight, theme, None)
+}
+
+/// As `render`, with the deploy go/no-go question open (`Some`: the seconds left).
+fn render_asking(
+    width: u16,
+    height: u16,
+    app: &App,
+    sim: &Sim,
+    flight: &History,
+    theme: Theme,
+    deploy_call_left_s: Option<f64>,
+) -> Terminal<TestBackend> {
     let mut terminal = Terminal::new(TestBackend::new(width, height)).unwrap();
     let pace = Pace { warp: "x10".into(), reading: super::pacer::PaceReading::Margin(42.0) };
     let screen = Screen {
@@ -44,6 +57,7 @@ fn render(
         theme,
         debrief: None,
         law: None,
+        deploy_call_left_s,
     };
     terminal.draw(|frame| view::draw(frame, &screen)).unwrap();
     terminal
@@ -188,4 +202,24 @@ fn the_help_fits_24_rows_whole() {
     for row in super::keys::KEY_TABLE {
         assert!(text.contains(row.help), "{} is cut off the help", row.keys);
     }
+}
+
+#[test]
+fn the_deploy_question_takes_the_key_line_and_only_g_and_n_answer_it() {
+    let (sim, flight) = flown_to(5.0, &[]);
+    let app = App { paused: true, deploy_call: Some(0.0), ..App::default() };
+    let screen = render_asking(80, 24, &app, &sim, &flight, COLOR, Some(24.6));
+    let footer: String = (0..80).map(|x| screen.backend().buffer()[(x, 23)].symbol().to_string()).collect();
+    assert!(footer.starts_with(" DEPLOY: go / no-go?   g go   n no-go   (25 s left"), "{footer}");
+    use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+    let key = |c: char| KeyEvent::new(KeyCode::Char(c), KeyModifiers::NONE);
+    let action = |app: &App, c: char| super::keys::action_for(key(c), app, false);
+    assert_eq!(action(&app, 'g'), Some(Action::Call(descent_core::sim::Call::Go)));
+    assert_eq!(action(&app, 'n'), Some(Action::Call(descent_core::sim::Call::NoGo)));
+    assert_eq!(action(&app, 'a'), Some(Action::Acknowledge), "alarms can be acknowledged while asked");
+    assert_eq!(action(&app, ' '), Some(Action::Refuse(super::keys::CALL_FIRST)));
+    let flying = App::default();
+    let Some(Action::Refuse(why)) = action(&flying, 'g') else { panic!("g refuses when nothing is asked") };
+    assert!(why.contains("when the flight asks"), "{why}");
+    assert!(matches!(action(&flying, 'n'), Some(Action::Refuse(_))));
 }

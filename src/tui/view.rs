@@ -74,6 +74,8 @@ pub struct Screen<'a> {
     pub debrief: Option<&'a crate::session::Debrief>,
     /// The external law (name, version, last round trip), when one flies.
     pub law: Option<String>,
+    /// While the deploy go/no-go question is open: the wall seconds left to answer it.
+    pub deploy_call_left_s: Option<f64>,
 }
 
 pub fn draw(frame: &mut Frame, screen: &Screen) {
@@ -787,6 +789,14 @@ fn draw_footer(frame: &mut Frame, area: Rect, s: &Screen) {
     } else if s.app.confirm_quit {
         let ask = s.theme.highlight(Color::Red);
         Line::from(vec![Span::styled(" quit? q/y ", ask), Span::raw("  any other key goes on flying")])
+    } else if let Some(left_s) = s.deploy_call_left_s.filter(|_| !s.app.help) {
+        let ask = s.theme.highlight(Color::Magenta);
+        Line::from(vec![
+            Span::styled(" DEPLOY: go / no-go? ", ask),
+            Span::raw(format!(
+                "  g go   n no-go   ({left_s:.0} s left, then the flight flies on without a call)"
+            )),
+        ])
     } else {
         let mut fitted = Fitted::new();
         if let Some(count) = s.app.count {

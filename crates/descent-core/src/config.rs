@@ -206,6 +206,24 @@ pub struct Config {
     /// the scenario crate's); shared like the events.
     pub malfunctions: Arc<Vec<crate::malfunction::Malfunction>>,
     pub sample_every_ns: i64,
+    pub rehearsal: Rehearsal,
+}
+
+/// What a rehearsal asks of the operator beside flying.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rehearsal {
+    /// The flight asks for the deploy go/no-go call at the end of the first step at or
+    /// below this altitude; at or below the parachute's altitude it never asks.
+    pub go_no_go_altitude_m: f64,
+    /// Wall time the console waits for the call before the flight flies on without one
+    /// (the engine keeps no wall clock: this is the console's).
+    pub go_no_go_timeout_s: f64,
+}
+
+impl Default for Rehearsal {
+    fn default() -> Self {
+        Self { go_no_go_altitude_m: 15_000.0, go_no_go_timeout_s: 30.0 }
+    }
 }
 
 impl Config {

@@ -15,6 +15,33 @@ pub struct Malfunction {
     pub actions: Vec<FaultAction>,
     /// False: the operator's restore of its jets is refused (hardware failure).
     pub recoverable: bool,
+    /// The response the debrief expects of the operator.
+    pub expect: Expectation,
+}
+
+/// The response the debrief expects once a malfunction has cued the operator.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Expectation {
+    /// Acknowledge the alarm within this many seconds of the cue.
+    pub ack_within_s: Option<f64>,
+    /// Give this command within its time of the cue.
+    pub command: Option<ExpectedCommand>,
+}
+
+/// A command the operator is expected to give, as typed at the console's `:` prompt
+/// (`KEY=VALUE`); `control.law=NAME` is met by the control key as well.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExpectedCommand {
+    pub key: String,
+    pub value: String,
+    pub within_s: f64,
+}
+
+impl ExpectedCommand {
+    /// `control.law=off`.
+    pub fn text(&self) -> String {
+        format!("{}={}", self.key, self.value)
+    }
 }
 
 /// What starts a malfunction.

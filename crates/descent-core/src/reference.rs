@@ -145,6 +145,7 @@ pub fn bakry2022() -> Config {
         events: Arc::new(Vec::new()),
         malfunctions: Arc::new(Vec::new()),
         sample_every_ns: ticks(0.1),
+        rehearsal: crate::config::Rehearsal::default(),
     }
 }
 

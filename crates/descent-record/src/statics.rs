@@ -100,7 +100,9 @@ pub fn log_series_styles(
 
 /// A static text document at `/<name>` (the journal goes to `/journal`).
 pub fn log_document(rec: &RecordingStream, name: &str, text: &str) -> rerun::RecordingStreamResult<()> {
-    let document = rerun::TextDocument::from_markdown(format!("```toml\n{text}\n```"));
+    // The journal is TOML; the debrief is a table of plain text.
+    let language = if name == "debrief" { "text" } else { "toml" };
+    let document = rerun::TextDocument::from_markdown(format!("```{language}\n{text}\n```"));
     rec.log_static(format!("/{name}"), &document)
 }
 

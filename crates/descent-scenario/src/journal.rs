@@ -8,7 +8,7 @@ use crate::{KeyPath, Override, Scenario, ScenarioError, Source};
 use descent_core::control::external::{LawReply, TapeEntry};
 use descent_core::control::{ControlMode, JetFault, JetId};
 use descent_core::control::{Demand, Signals, Torque};
-use descent_core::sim::{Command, EndReason, Expected, JournalEntry, ReplayError, Replayer};
+use descent_core::sim::{Call, Command, EndReason, Expected, JournalEntry, ReplayError, Replayer};
 
 /// Version of the journal format.
 pub const JOURNAL_VERSION: u32 = 1;
@@ -51,6 +51,10 @@ pub struct Journal {
     pub expected: Option<Expected>,
     #[serde(default, rename = "command")]
     pub commands: Vec<JournalLine>,
+    /// The scored debrief the console gave at the end of the flight (`descent debrief`
+    /// works it out again from the journal and checks it against this).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub debrief: Option<JournalDebrief>,
     /// Every answer of the flight's external law, period by period (its tape), so a replay
     /// flies the flight again without the law.
     #[serde(default, rename = "law", skip_serializing_if = "Vec::is_empty")]
@@ -149,6 +153,14 @@ impl LawLine {
     }
 }
 
+/// The debrief as the journal keeps it: the score and the table it came with.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JournalDebrief {
+    pub score: u32,
+    pub table: Vec<String>,
+}
+
 /// A rewind: at `from_ns` the operator went back to `to_ns`; the commands after `to_ns`
 /// (`discarded` of them) were dropped and the flight was flown on from there.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -216,6 +228,7 @@ pub enum JournalCommand {
     Fire { jet: String, duration_ns: i64 },
     Mark { note: String },
     Acknowledge,
+    GoNoGo { call: Call },
 }
 
 impl From<&Command> for JournalCommand {
@@ -233,6 +246,7 @@ impl From<&Command> for JournalCommand {
             }
             Command::Mark { note } => JournalCommand::Mark { note: note.clone() },
             Command::Acknowledge => JournalCommand::Acknowledge,
+            Command::GoNoGo(call) => JournalCommand::GoNoGo { call: *call },
         }
     }
 }
@@ -277,6 +291,7 @@ impl JournalCommand {
             }
             JournalCommand::Mark { note } => Command::Mark { note: note.clone() },
             JournalCommand::Acknowledge => Command::Acknowledge,
+            JournalCommand::GoNoGo { call } => Command::GoNoGo(*call),
         })
     }
 }
@@ -302,6 +317,7 @@ impl Journal {
             malfunctions: scenario.config.malfunctions.iter().map(|m| m.id.clone()).collect(),
             expected: None,
             commands: Vec::new(),
+            debrief: None,
             law_tape: Vec::new(),
         }
     }
@@ -462,11 +478,18 @@ mod tests {
         let mut journal = Journal::new(sim.scenario(), "2026-12-12T00:00:00Z".into());
         journal.record(sim.journal());
         journal.interrupted_at_ns = Some(ticks(7.5));
+        journal
+            .commands
+            .push(JournalLine { t_ns: ticks(7.0), action: JournalCommand::GoNoGo { call: Call::NoGo } });
+        journal.debrief = Some(JournalDebrief { score: 85, table: vec!["score 85 / 100".into()] });
         let text = journal.to_toml().unwrap();
+        assert!(text.contains("action = \"go_no_go\"\ncall = \"no_go\""), "{text}");
         let back = Journal::from_toml(&text).unwrap();
         assert_eq!(back, journal);
         let commands = back.parsed_commands().unwrap();
-        assert_eq!(commands.len(), 5);
+        assert_eq!(commands.len(), 6);
+        assert_eq!(commands[5], (ticks(7.0), Command::GoNoGo(Call::NoGo)));
+        let commands = &commands[..5];
         assert!(commands.iter().zip(sim.journal()).all(|((t, c), e)| *t == e.t_ns && *c == e.command));
     }
 

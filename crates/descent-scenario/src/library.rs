@@ -11,7 +11,9 @@ use super::{Location, Problem, ScenarioError};
 use descent_core::config::KeyPath;
 use descent_core::control::JetId;
 use descent_core::integrate::ticks;
-use descent_core::malfunction::{Comparison, Condition, FaultAction, Malfunction, Quantity, Sensor, Trigger};
+use descent_core::malfunction::{
+    Comparison, Condition, Expectation, ExpectedCommand, FaultAction, Malfunction, Quantity, Sensor, Trigger,
+};
 
 /// The largest sensor bias a malfunction may give (rad or rad/s): beyond it no sensor reads.
 pub const MAX_BIAS: f64 = 1.0;
@@ -78,22 +80,12 @@ pub(super) struct RawLibraryFile {
     pub(super) malfunction: Vec<RawMalfunction>,
 }
 
-/// The response the debrief expects of the operator.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Expectation {
-    /// Acknowledge the alarm within this many seconds of the cue.
-    pub ack_within_s: Option<f64>,
-    /// Give this command (`KEY=VALUE`, as typed at `:`) within this many seconds.
-    pub command: Option<(String, f64)>,
-}
-
 /// One checked malfunction of the library.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Entry {
     /// What the engine flies; an `after` trigger's index is the library's.
     pub malfunction: Malfunction,
     pub title: String,
-    pub expect: Expectation,
     /// `built-in:…` or the file it was written in (the scenario's or the library file's).
     pub origin: String,
 }
@@ -181,9 +173,9 @@ pub(super) fn check(lists: &[Written<'_>], checkers: &mut [Checker]) -> Library 
                         trigger,
                         actions,
                         recoverable: raw.recoverable,
+                        expect,
                     },
                     title: if raw.title.is_empty() { raw.id.clone() } else { raw.title.clone() },
-                    expect,
                     origin: list.origin.clone(),
                 });
             }
@@ -405,9 +397,12 @@ fn check_expect(raw: Option<&RawExpect>, field: &dyn Fn(&str) -> KeyPath, c: &mu
     }
     match (&raw.command, raw.within_s) {
         (Some(command), Some(seconds)) if seconds.is_finite() && seconds > 0.0 => {
-            match command.split_once('=').map(|(key, _)| KeyPath::parse(key.trim())) {
-                Some(Ok(_)) => expect.command = Some((command.clone(), seconds)),
-                Some(Err(e)) => c.problem(&field("expect.command"), e.to_string()),
+            match command.split_once('=').map(|(key, value)| (KeyPath::parse(key.trim()), value.trim())) {
+                Some((Ok(key), value)) => {
+                    let (key, value) = (key.to_string(), value.to_string());
+                    expect.command = Some(ExpectedCommand { key, value, within_s: seconds });
+                }
+                Some((Err(e), _)) => c.problem(&field("expect.command"), e.to_string()),
                 None => c.problem(&field("expect.command"), "a command as typed at `:`: KEY=VALUE"),
             }
         }

@@ -36,6 +36,8 @@ pub struct RawScenario {
     pub output: RawOutput,
     #[serde(default)]
     pub attitude: RawAttitude,
+    #[serde(default)]
+    pub rehearsal: RawRehearsal,
     /// Monte Carlo dispersions (checked by the campaign driver, which owns their meaning).
     #[serde(default)]
     pub dispersions: Option<toml::Table>,
@@ -318,6 +320,33 @@ pub struct RawAttitude {
     pub model: AttitudeModelKind,
     #[serde(default = "default_transverse_gate")]
     pub transverse_gate_rad: f64,
+}
+
+/// `[rehearsal]`: what the console asks of the operator beside flying.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawRehearsal {
+    #[serde(default = "default_go_no_go_altitude")]
+    pub go_no_go_altitude_m: f64,
+    #[serde(default = "default_go_no_go_timeout")]
+    pub go_no_go_timeout_s: f64,
+}
+
+fn default_go_no_go_altitude() -> f64 {
+    descent_core::config::Rehearsal::default().go_no_go_altitude_m
+}
+
+fn default_go_no_go_timeout() -> f64 {
+    descent_core::config::Rehearsal::default().go_no_go_timeout_s
+}
+
+impl Default for RawRehearsal {
+    fn default() -> Self {
+        Self {
+            go_no_go_altitude_m: default_go_no_go_altitude(),
+            go_no_go_timeout_s: default_go_no_go_timeout(),
+        }
+    }
 }
 
 fn default_transverse_gate() -> f64 {

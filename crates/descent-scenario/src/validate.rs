@@ -502,6 +502,7 @@ fn check(
         ticks(raw.output.sample_every_s.max(0.0))
     };
     let events = check_events(raw, end.max_time_ns, c);
+    let rehearsal = check_rehearsal(&raw.rehearsal, c);
 
     let config = Config {
         name: raw.scenario.name.clone(),
@@ -517,6 +518,7 @@ fn check(
         events: Arc::new(events),
         malfunctions: Arc::new(Vec::new()),
         sample_every_ns,
+        rehearsal,
     };
     Some(Scenario {
         config,
@@ -863,6 +865,22 @@ fn check_set_events(scenario: &Scenario, c: &mut Checker) {
             }
         }
     }
+}
+
+/// The longest the console waits for the go/no-go call (an hour of wall time).
+const MAX_GO_NO_GO_TIMEOUT_S: f64 = 3600.0;
+
+fn check_rehearsal(raw: &super::raw::RawRehearsal, c: &mut Checker) -> descent_core::config::Rehearsal {
+    let altitude_m = c.non_negative("rehearsal", "go_no_go_altitude_m", raw.go_no_go_altitude_m);
+    let timeout_s = raw.go_no_go_timeout_s;
+    c.require(
+        "rehearsal",
+        "go_no_go_timeout_s",
+        timeout_s,
+        timeout_s > 0.0 && timeout_s <= MAX_GO_NO_GO_TIMEOUT_S,
+        "within (0, 3600] s of wall time",
+    );
+    descent_core::config::Rehearsal { go_no_go_altitude_m: altitude_m, go_no_go_timeout_s: timeout_s }
 }
 
 #[cfg(test)]

@@ -35,7 +35,13 @@ fn raised(log: &AlarmLog, class: AlarmClass) -> Vec<AlarmKind> {
 }
 
 fn at(t_s: f64, actions: Vec<FaultAction>) -> Malfunction {
-    Malfunction { id: "m".into(), trigger: Trigger::At { at_ns: ticks(t_s) }, actions, recoverable: true }
+    Malfunction {
+        id: "m".into(),
+        trigger: Trigger::At { at_ns: ticks(t_s) },
+        actions,
+        recoverable: true,
+        expect: Default::default(),
+    }
 }
 
 #[test]

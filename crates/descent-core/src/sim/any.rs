@@ -58,6 +58,15 @@ impl<S: Reconfigurable> AnySim<S> {
     pub fn t_ns(&self) -> i64 {
         on_model!(self, sim => sim.t_ns())
     }
+    pub fn go_no_go(&self) -> &super::GoNoGo {
+        on_model!(self, sim => sim.go_no_go())
+    }
+    pub fn score(&self, law_alone: &Summary) -> super::Score {
+        on_model!(self, sim => sim.score(law_alone))
+    }
+    pub fn stop_at_call(&mut self, stop: bool) {
+        on_model!(self, sim => sim.stop_at_call(stop))
+    }
     pub fn time_s(&self) -> f64 {
         on_model!(self, sim => sim.time_s())
     }

@@ -2,6 +2,7 @@
 
 use crate::config::{KeyPath, SetValue};
 use crate::control::{ControlMode, JetFault, JetId};
+use crate::sim::go_no_go::Call;
 
 /// A command, applied at the step boundary where the simulation stands.
 #[derive(Clone, Debug, PartialEq)]
@@ -18,6 +19,8 @@ pub enum Command {
     Mark { note: String },
     /// Acknowledge every alarm raised so far (the master alarms go dark).
     Acknowledge,
+    /// The answer to the deploy go/no-go call, once the flight has asked for it.
+    GoNoGo(Call),
 }
 
 impl Command {
@@ -33,6 +36,7 @@ impl Command {
             }
             Command::Mark { note } => format!("mark: {note}"),
             Command::Acknowledge => "alarms acknowledged".to_string(),
+            Command::GoNoGo(call) => format!("deploy call: {}", call.name()),
         }
     }
 }

@@ -14,7 +14,7 @@ use crate::reference;
 type PaperSim = Sim<Paper, Config>;
 
 fn malfunction(id: &str, trigger: Trigger, actions: Vec<FaultAction>) -> Malfunction {
-    Malfunction { id: id.into(), trigger, actions, recoverable: true }
+    Malfunction { id: id.into(), trigger, actions, recoverable: true, expect: Default::default() }
 }
 
 fn flying(malfunctions: Vec<Malfunction>, edit: impl FnOnce(&mut Config)) -> Config {

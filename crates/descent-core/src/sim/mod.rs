@@ -7,11 +7,13 @@ mod any;
 mod command;
 mod end;
 mod external;
+pub mod go_no_go;
 mod law_state;
 mod malfunctions;
 mod memory;
 mod observer;
 pub mod replay;
+pub mod score;
 pub mod stats;
 mod summary;
 mod summary_text;
@@ -20,9 +22,11 @@ pub use alarms::{Alarm, AlarmChange, AlarmClass, AlarmKind, Alarms};
 pub use any::AnySim;
 pub use command::{Command, CommandError};
 pub use end::{EndReason, RunEnd};
+pub use go_no_go::{Call, GoNoGo};
 pub use memory::MemoryRecorder;
 pub use observer::{Firing, JetEdge, Level, LogEntry, MalfunctionStart, Observer, Sample};
 pub use replay::{Expected, ReplayError, Replayer};
+pub use score::Score;
 pub use summary::{Criterion, Summary};
 pub use summary_text::NO_GAINS;
 
@@ -156,6 +160,10 @@ pub struct Sim<M: AttitudeModel, S: Reconfigurable> {
     alarms: Alarms,
     /// When the deploy predictions are next reviewed.
     next_prediction_ns: i64,
+    /// The deploy go/no-go call.
+    go_no_go: GoNoGo,
+    /// `advance_to` stops at the step that asks for the call (a console waiting for it).
+    stops_at_call: bool,
 }
 
 impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
@@ -209,6 +217,8 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             locked_jets: 0,
             alarms: Alarms::default(),
             next_prediction_ns: 0,
+            go_no_go: GoNoGo::default(),
+            stops_at_call: false,
             scenario,
         }
     }
@@ -280,12 +290,43 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         &self.alarms
     }
 
+    /// The scored debrief of the flight so far, beside `law_alone` (the same flight flown by
+    /// the law alone, to its end).
+    pub fn score(&self, law_alone: &Summary) -> Score {
+        let malfunctions = &self.scenario.config().malfunctions;
+        let started_ns: Vec<Option<i64>> =
+            (0..malfunctions.len()).map(|index| self.malfunction_started_ns(index)).collect();
+        let record = score::Record {
+            malfunctions,
+            started_ns: &started_ns,
+            alarms: self.alarms.list(),
+            journal: &self.journal,
+            go_no_go: self.go_no_go,
+        };
+        Score::of(record, &self.summary(), law_alone)
+    }
+
+    /// The deploy go/no-go call: when it was asked for, and the answer.
+    pub fn go_no_go(&self) -> &GoNoGo {
+        &self.go_no_go
+    }
+
+    /// Whether `advance_to` stops early at the step that asks for the go/no-go call, for a
+    /// driver that waits for the operator's answer there.
+    pub fn stop_at_call(&mut self, stop: bool) {
+        self.stops_at_call = stop;
+    }
+
     /// Advances by whole steps until the clock reaches `target_ns` (the last step may end
-    /// past it: frame times never shape the steps) or the run ends.
+    /// past it: frame times never shape the steps) or the run ends; or, when told to stop
+    /// there, until the step that asks for the go/no-go call.
     pub fn advance_to<O: Observer + ?Sized>(&mut self, target_ns: i64, observer: &mut O) -> &Status {
         self.ensure_started(observer);
         while self.status == Status::Running && self.t_ns < target_ns {
             self.step(observer);
+            if self.stops_at_call && self.go_no_go.awaits_at(self.t_ns) {
+                break;
+            }
         }
         &self.status
     }
@@ -366,6 +407,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         self.process_instant(observer);
         self.settle_instant(observer);
         self.update_stats(observer);
+        self.review_go_no_go();
         self.review_predictions(observer);
         self.emit_sample(observer);
     }
@@ -455,6 +497,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         if self.malfunctions.conditions_pending {
             self.start_conditional_malfunctions(observer);
         }
+        self.review_go_no_go();
         if self.t_ns >= self.next_prediction_ns {
             self.review_predictions(observer);
         }
@@ -694,6 +737,9 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
                     observer.firing(&Firing { t_ns: self.t_ns, jet: *jet, duration_ns: None, thrust_n });
                 }
                 self.review_jet_alarms(*jet, observer);
+            }
+            Command::GoNoGo(call) => {
+                self.go_no_go.answer(self.t_ns, *call).map_err(CommandError::Invalid)?;
             }
             Command::Acknowledge => {
                 for index in self.alarms.acknowledge_all(self.t_ns) {
@@ -985,6 +1031,13 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         self.emit_sample(observer);
     }
 
+    /// Asks for the go/no-go call at the first tick at or below the rehearsal's altitude.
+    #[inline(always)]
+    fn review_go_no_go(&mut self) {
+        let ask_altitude_m = self.scenario.config().rehearsal.go_no_go_altitude_m;
+        self.go_no_go.review(self.t_ns, self.x.altitude_m, ask_altitude_m);
+    }
+
     fn raise_alarm<O: Observer + ?Sized>(&mut self, kind: AlarmKind, text: String, observer: &mut O) {
         if let Some(index) = self.alarms.raise(kind, text, self.t_ns) {
             observer.alarm(self.t_ns, &self.alarms.list()[index], AlarmChange::Raised);
@@ -1229,5 +1282,7 @@ mod alarm_tests;
 mod external_tests;
 #[cfg(test)]
 mod malfunction_tests;
+#[cfg(test)]
+mod score_tests;
 #[cfg(test)]
 mod tests;
