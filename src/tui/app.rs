@@ -52,6 +52,10 @@ pub enum Action {
     Acknowledge,
     /// Answer the deploy go/no-go call.
     Call(Call),
+    /// The outcome panel: hide / show it; scroll it up / down a page.
+    ToggleOutcome,
+    OutcomeUp,
+    OutcomeDown,
     /// Open the prompt for a mark's note, or for `key=value`.
     OpenMark,
     OpenSet,
@@ -152,6 +156,10 @@ pub struct App {
     pub quitting: bool,
     /// The deploy go/no-go question is open: the console's clock (s) when it was asked.
     pub deploy_call: Option<f64>,
+    /// The outcome panel is hidden (Esc), to see the charts.
+    pub outcome_hidden: bool,
+    /// The outcome panel's first row shown (the view keeps it within the panel's lines).
+    pub outcome_scroll: u16,
 }
 
 impl Default for App {
@@ -173,15 +181,26 @@ impl Default for App {
             replaying: false,
             quitting: false,
             deploy_call: None,
+            outcome_hidden: false,
+            outcome_scroll: 0,
         }
     }
 }
+
+/// How far PgUp / PgDn move the outcome panel.
+pub const OUTCOME_PAGE_ROWS: u16 = 8;
 
 fn set(key: &str, value: toml::Value) -> Option<Effect> {
     KeyPath::parse(key).ok().map(|key| Effect::Sim(Command::Set { key, value: set_value(&value) }))
 }
 
 impl App {
+    /// Keeps the outcome panel's scroll within the `overflow_rows` its lines do not fit by
+    /// (so that PgUp after many PgDn moves at once).
+    pub fn clamp_outcome_scroll(&mut self, overflow_rows: u16) {
+        self.outcome_scroll = self.outcome_scroll.min(overflow_rows);
+    }
+
     /// Shows `text` on the key line for a while.
     pub fn say(&mut self, text: impl Into<String>) {
         self.status = Some(text.into());
@@ -307,6 +326,18 @@ impl App {
                 None
             }
             Action::Dismiss => None,
+            Action::ToggleOutcome => {
+                self.outcome_hidden = !self.outcome_hidden;
+                None
+            }
+            Action::OutcomeUp => {
+                self.outcome_scroll = self.outcome_scroll.saturating_sub(OUTCOME_PAGE_ROWS);
+                None
+            }
+            Action::OutcomeDown => {
+                self.outcome_scroll = self.outcome_scroll.saturating_add(OUTCOME_PAGE_ROWS);
+                None
+            }
             Action::Restart => Some(Effect::Restart),
             Action::WriteScenario => Some(Effect::WriteScenario),
             Action::TakeOver if self.replaying => {

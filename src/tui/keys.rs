@@ -309,11 +309,14 @@ pub const KEY_TABLE: &[HelpRow] = &[
         bindings: &[bind(Key::Ctrl('c'), Action::Interrupt, &Context::ALL)],
     },
     HelpRow {
-        keys: "Esc",
-        help: "close a prompt or the quit question",
+        keys: "Esc, PgDn",
+        help: "close a prompt/question; outcome: hide/show, PgUp/PgDn scroll",
         bindings: &[
             bind(Key::Code(KeyCode::Esc), Action::Dismiss, &[QuitQuestion, Help]),
             bind(Key::Code(KeyCode::Esc), Action::PromptCancel, &[Prompt]),
+            bind(Key::Code(KeyCode::Esc), Action::ToggleOutcome, &[Outcome]),
+            bind(Key::Code(KeyCode::PageUp), Action::OutcomeUp, &[Outcome]),
+            bind(Key::Code(KeyCode::PageDown), Action::OutcomeDown, &[Outcome]),
         ],
     },
     HelpRow {
@@ -448,6 +451,10 @@ mod tests {
                     }
                     Action::PromptComplete => {
                         app.update(Action::PromptEdit(Edit::End), &sim);
+                    }
+                    // Up comes back from a page down.
+                    Action::OutcomeUp => {
+                        app.update(Action::OutcomeDown, &sim);
                     }
                     _ => {}
                 }

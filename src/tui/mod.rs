@@ -345,7 +345,15 @@ impl Console {
             if interrupt::requested() {
                 break;
             }
-            if let Err(e) = terminal.draw(|frame| view::draw(frame, &self.screen())) {
+            let mut area = ratatui::layout::Rect::default();
+            let drawn = terminal.draw(|frame| {
+                area = frame.area();
+                view::draw(frame, &self.screen());
+            });
+            // PgDn stops where the outcome's last row shows.
+            let overflow = view::outcome_overflow_rows(&self.screen(), area);
+            self.app.clamp_outcome_scroll(overflow);
+            if let Err(e) = drawn {
                 self.terminal_gone = true;
                 return Err(e);
             }
@@ -534,8 +542,10 @@ impl Console {
                 self.app.paused = true;
                 self.pacer.pause();
                 self.meter.reset();
-                // The flight goes on: its debrief is made again when it ends.
+                // The flight goes on: its debrief is made again when it ends, and shown.
                 self.debrief = None;
+                self.app.outcome_hidden = false;
+                self.app.outcome_scroll = 0;
             }
             Err(e) => self.refuse(format!("cannot rewind: {e}")),
         }

@@ -46,6 +46,21 @@ fn render_asking(
     theme: Theme,
     deploy_call_left_s: Option<f64>,
 ) -> Terminal<TestBackend> {
+    render_with(width, height, app, sim, flight, theme, deploy_call_left_s, None)
+}
+
+/// As `render`, with the question's seconds left and a debrief in the outcome panel.
+#[allow(clippy::too_many_arguments)]
+fn render_with(
+    width: u16,
+    height: u16,
+    app: &App,
+    sim: &Sim,
+    flight: &History,
+    theme: Theme,
+    deploy_call_left_s: Option<f64>,
+    debrief: Option<&crate::session::Debrief>,
+) -> Terminal<TestBackend> {
     let mut terminal = Terminal::new(TestBackend::new(width, height)).unwrap();
     let pace = Pace { warp: "x10".into(), reading: super::pacer::PaceReading::Margin(42.0) };
     let screen = Screen {
@@ -55,7 +70,7 @@ fn render_asking(
         recording: "recordings/bakry2022-TEST.rrd",
         pace,
         theme,
-        debrief: None,
+        debrief,
         law: None,
         deploy_call_left_s,
     };
@@ -222,4 +237,67 @@ fn the_deploy_question_takes_the_key_line_and_only_g_and_n_answer_it() {
     let Some(Action::Refuse(why)) = action(&flying, 'g') else { panic!("g refuses when nothing is asked") };
     assert!(why.contains("when the flight asks"), "{why}");
     assert!(matches!(action(&flying, 'n'), Some(Action::Refuse(_))));
+}
+
+/// The text of a screen, row by row.
+fn rows(terminal: &Terminal<TestBackend>) -> Vec<String> {
+    let buffer = terminal.backend().buffer();
+    (0..buffer.area.height)
+        .map(|y| (0..buffer.area.width).map(|x| buffer[(x, y)].symbol().to_string()).collect())
+        .collect()
+}
+
+#[test]
+fn at_80x24_the_outcome_scrolls_to_its_score_and_esc_hides_it() {
+    let scenario = load("bakry2022", &[]).unwrap();
+    let mut sim = Sim::new(scenario.clone());
+    let mut flight = History::default();
+    sim.run(&mut flight);
+    let debrief = crate::session::Debrief::of(&scenario, &sim);
+    let mut app = App::default();
+    let draw = |app: &App| rows(&render_with(80, 24, app, &sim, &flight, COLOR, None, Some(&debrief)));
+    let top = draw(&app);
+    let title = top.iter().find(|r| r.contains("outcome (rows 1-")).expect("a title that says it scrolls");
+    assert!(title.contains("more below"), "{title}");
+    assert!(top.iter().any(|r| r.contains("PgUp/PgDn scroll   Esc hides")), "{}", top.join("\n"));
+    assert!(!top.iter().any(|r| r.contains("score ")), "the score is below the fold at first");
+    let screen_of = |app: &App| {
+        let pace = Pace { warp: "x10".into(), reading: super::pacer::PaceReading::Margin(42.0) };
+        let screen = Screen {
+            app,
+            sim: &sim,
+            flight: &flight,
+            recording: "",
+            pace,
+            theme: COLOR,
+            debrief: Some(&debrief),
+            law: None,
+            deploy_call_left_s: None,
+        };
+        view::outcome_overflow_rows(&screen, ratatui::layout::Rect::new(0, 0, 80, 24))
+    };
+    for _ in 0..10 {
+        app.update(Action::OutcomeDown, &sim);
+        let overflow = screen_of(&app);
+        app.clamp_outcome_scroll(overflow);
+    }
+    assert!(app.outcome_scroll > 0 && app.outcome_scroll == screen_of(&app), "clamped to the overflow");
+    let bottom = draw(&app);
+    assert!(
+        bottom.iter().any(|r| r.contains(&format!("score {} / 100", debrief.score.score))),
+        "{}",
+        bottom.join("\n")
+    );
+    assert!(bottom.iter().any(|r| r.contains("; 0 more below)")), "{}", bottom.join("\n"));
+    app.update(Action::OutcomeUp, &sim);
+    assert_ne!(draw(&app), bottom, "back up a page");
+    app.update(Action::ToggleOutcome, &sim);
+    let hidden = draw(&app);
+    assert!(!hidden.iter().any(|r| r.contains("outcome")), "{}", hidden.join("\n"));
+    assert!(hidden.iter().any(|r| r.contains("altitude km")), "the charts show");
+    app.update(Action::ToggleOutcome, &sim);
+    assert!(draw(&app).iter().any(|r| r.contains("outcome (rows")));
+    let roomy = rows(&render_with(160, 48, &App::default(), &sim, &flight, COLOR, None, Some(&debrief)));
+    assert!(roomy.iter().any(|r| r.contains("┌outcome─")), "{}", roomy.join("\n"));
+    assert!(roomy.iter().any(|r| r.contains("score ")), "it all fits at 160x48");
 }

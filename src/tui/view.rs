@@ -110,7 +110,7 @@ pub fn draw(frame: &mut Frame, screen: &Screen) {
     draw_footer(frame, footer, screen);
     if screen.app.help {
         draw_help(frame, screen);
-    } else if screen.sim.status() != &Status::Running {
+    } else if screen.sim.status() != &Status::Running && !screen.app.outcome_hidden {
         draw_outcome(frame, screen);
     }
 }
@@ -919,7 +919,8 @@ fn never_settled(name: &str, settled: Option<f64>, end: f64, threshold: f64, uni
     })
 }
 
-fn draw_outcome(frame: &mut Frame, s: &Screen) {
+/// The outcome panel's lines (without its key line).
+fn outcome_lines<'a>(s: &Screen<'a>) -> Vec<Line<'a>> {
     let summary = s.sim.summary();
     let debrief = s.debrief.map(crate::session::Debrief::lines).unwrap_or_default();
     let time = |t: Option<f64>| t.map_or_else(|| "never".to_string(), |t| format!("{t:.2} s"));
@@ -972,24 +973,52 @@ fn draw_outcome(frame: &mut Frame, s: &Screen) {
         lines.push(Line::from(Span::styled(format!(" {error}"), s.theme.fg(Color::Red))));
     }
     lines.extend(debrief.into_iter().map(Line::from));
-    lines.push(Line::from(Span::styled(
-        " q: quit   R: restart   b: back 10 s",
-        Style::default().add_modifier(Modifier::DIM),
-    )));
-    let screen = frame.area();
+    lines
+}
+
+/// Where the outcome panel goes on a `screen`, the rows its lines take and how many of
+/// them do not fit.
+fn outcome_layout(lines: &[Line], screen: Rect) -> (Rect, u16, u16) {
     let width = 76.min(screen.width);
-    // Rows the wrapped lines take, inside the border.
+    // Rows the wrapped lines take, inside the border; the key line below them stays put.
     let inner = width.saturating_sub(2).max(1) as usize;
     let rows: usize = lines.iter().map(|l| l.width().div_ceil(inner).max(1)).sum();
-    let area = centered(screen, width, (rows as u16 + 2).min(screen.height.saturating_sub(4)));
+    let rows = u16::try_from(rows).unwrap_or(u16::MAX);
+    let area = centered(screen, width, rows.saturating_add(3).min(screen.height.saturating_sub(2)));
+    let hidden_rows = rows.saturating_sub(area.height.saturating_sub(3));
+    (area, rows, hidden_rows)
+}
+
+/// How many rows of the outcome panel do not fit `screen` (what PgDn can scroll by).
+pub fn outcome_overflow_rows(s: &Screen, screen: Rect) -> u16 {
+    outcome_layout(&outcome_lines(s), screen).2
+}
+
+fn draw_outcome(frame: &mut Frame, s: &Screen) {
+    let lines = outcome_lines(s);
+    let (area, rows, hidden_rows) = outcome_layout(&lines, frame.area());
+    let shown_rows = area.height.saturating_sub(3);
+    let scroll = s.app.outcome_scroll.min(hidden_rows);
+    let (keys, title) = if hidden_rows > 0 {
+        let below = hidden_rows - scroll;
+        (
+            " PgUp/PgDn scroll   Esc hides   q quit   R restart   b back 10 s",
+            format!("outcome (rows {}-{} of {rows}; {below} more below)", scroll + 1, scroll + shown_rows),
+        )
+    } else {
+        (" Esc hides   q quit   R restart   b back 10 s", "outcome".to_string())
+    };
     frame.render_widget(Clear, area);
+    let block = Block::bordered().title(title);
+    let inside = block.inner(area);
+    frame.render_widget(block, area);
+    let [text, key_line] = Layout::vertical([Constraint::Min(1), Constraint::Length(1)]).areas(inside);
     frame.render_widget(
-        Paragraph::new(lines)
-            .wrap(Wrap { trim: false })
-            .alignment(Alignment::Left)
-            .block(Block::bordered().title("outcome")),
-        area,
+        Paragraph::new(lines).wrap(Wrap { trim: false }).alignment(Alignment::Left).scroll((scroll, 0)),
+        text,
     );
+    let dim = Style::default().add_modifier(Modifier::DIM);
+    frame.render_widget(Paragraph::new(Line::from(Span::styled(keys, dim))), key_line);
 }
 
 #[cfg(test)]

@@ -290,22 +290,6 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
         &self.alarms
     }
 
-    /// The scored debrief of the flight so far, beside `law_alone` (the same flight flown by
-    /// the law alone, to its end).
-    pub fn score(&self, law_alone: &Summary) -> Score {
-        let malfunctions = &self.scenario.config().malfunctions;
-        let started_ns: Vec<Option<i64>> =
-            (0..malfunctions.len()).map(|index| self.malfunction_started_ns(index)).collect();
-        let record = score::Record {
-            malfunctions,
-            started_ns: &started_ns,
-            alarms: self.alarms.list(),
-            journal: &self.journal,
-            go_no_go: self.go_no_go,
-        };
-        Score::of(record, &self.summary(), law_alone)
-    }
-
     /// The deploy go/no-go call: when it was asked for, and the answer.
     pub fn go_no_go(&self) -> &GoNoGo {
         &self.go_no_go

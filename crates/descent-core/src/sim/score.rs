@@ -9,10 +9,12 @@ use serde::Serialize;
 use super::alarms::{Alarm, AlarmClass};
 use super::end::RunEnd;
 use super::go_no_go::{Call, GoNoGo};
-use super::{Command, JournalEntry, Summary};
+use super::{Command, JournalEntry, Sim, Summary};
+use crate::config::Reconfigurable;
 use crate::integrate::seconds;
 use crate::malfunction::{ExpectedCommand, Malfunction};
 use crate::model::deploy::{DEPLOY_DYNAMIC_PRESSURE_RANGE_PA, DEPLOY_MACH_RANGE};
+use crate::motion::AttitudeModel;
 
 /// Points off for an alarm the library expects acknowledged and nobody acknowledged.
 pub const ACK_MISSED: u32 = 10;
@@ -44,6 +46,24 @@ pub struct Record<'a> {
     pub alarms: &'a [Alarm],
     pub journal: &'a [JournalEntry],
     pub go_no_go: GoNoGo,
+}
+
+impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
+    /// The scored debrief of the flight so far, beside `law_alone` (the same flight flown by
+    /// the law alone, to its end).
+    pub fn score(&self, law_alone: &Summary) -> Score {
+        let malfunctions = &self.scenario.config().malfunctions;
+        let started_ns: Vec<Option<i64>> =
+            (0..malfunctions.len()).map(|index| self.malfunction_started_ns(index)).collect();
+        let record = Record {
+            malfunctions,
+            started_ns: &started_ns,
+            alarms: self.alarms.list(),
+            journal: &self.journal,
+            go_no_go: self.go_no_go,
+        };
+        Score::of(record, &self.summary(), law_alone)
+    }
 }
 
 /// How the operator answered one malfunction.
