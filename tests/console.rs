@@ -484,7 +484,10 @@ fn the_console_asks_for_the_deploy_call_and_its_debrief_is_the_journals() {
     pane.keys(&["+", "+", "+", "+"]);
     let lit = pane.wait_for("the caution", |s| s.contains("MASTER CAUTION"));
     assert!(header_time(&lit) >= 30.0, "not before its trigger:\n{lit}");
-    pane.keys(&["a"]);
+    // The caution calls its procedure; Enter checks its first step off.
+    pane.wait_for("the procedure", |s| s.contains("Jet failed off (Enter: step 1)"));
+    pane.keys(&["a", "Enter"]);
+    pane.wait_for("a step checked", |s| s.contains("Jet failed off (Enter: step 2)"));
     let asked =
         pane.wait_for("the deploy question", |s| s.contains("DEPLOY: go / no-go?") && s.contains("PAUSED"));
     assert!(!asked.contains("MASTER CAUTION"), "acknowledged:\n{asked}");
@@ -501,6 +504,7 @@ fn the_console_asks_for_the_deploy_call_and_its_debrief_is_the_journals() {
     let journal = dir.path().join("run.journal.toml");
     let text = std::fs::read_to_string(&journal).unwrap();
     assert!(text.contains("action = \"go_no_go\"\ncall = \"go\""), "{text}");
+    assert!(text.contains("action = \"check_step\"\nprocedure = \"jet-failed-off\"\nstep = 1"), "{text}");
     assert!(text.contains("[debrief]"), "{text}");
     let debrief = Command::new(binary()).arg("debrief").arg(&journal).output().unwrap();
     let (stdout, stderr) =

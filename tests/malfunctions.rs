@@ -136,3 +136,49 @@ fn a_bad_library_is_refused_at_its_line_and_column() {
             .stderr(predicate::str::contains("not a regular file"));
     }
 }
+
+#[test]
+fn check_lists_the_procedures_and_a_bad_one_is_refused_at_its_line() {
+    let dir = tempfile::tempdir().unwrap();
+    descent(dir.path()).args(["check", "bakry2022"]).assert().success().stdout(
+        predicate::str::contains(
+            "procedures (the console shows them when called; Enter or :step N checks a step):",
+        )
+        .and(predicate::str::contains("  jet-failed-off: Jet failed off, called by alarm jet_failed_off"))
+        .and(predicate::str::contains("      1. Acknowledge the caution (a)")),
+    );
+    for (from, to, message) in [
+        (
+            "alarm = \"jet_stuck_on\"",
+            "alarm = \"jet_stuck\"",
+            "procedure[1].alarm: unknown alarm `jet_stuck`: one of",
+        ),
+        (
+            "alarm = \"jet_stuck_on\"",
+            "malfunction = \"roll-minus-of\"",
+            "procedure[1].malfunction: no malfunction `roll-minus-of` in the library",
+        ),
+        (
+            "alarm = \"jet_stuck_on\"",
+            "alarm = \"jet_stuck_on\"\nmalfunction = \"roll-minus-off\"",
+            "give exactly one caller",
+        ),
+        ("id = \"chute-envelope\"", "id = \"jet-stuck-on\"", "already the id of another procedure"),
+    ] {
+        let bad = LIBRARY.replacen(from, to, 1);
+        let dir = scenario_with_library(&bad);
+        descent(dir.path())
+            .args(["check", "case.toml"])
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains("lib.toml:").and(predicate::str::contains(message)));
+    }
+    let steps = "steps = [\n  \"Acknowledge the caution (a)\",\n  \"Read Mach and q at deploy in the alarm\",\n  \"Unless the prediction comes back inside, call no-go at 15 km (n)\",\n]";
+    assert!(LIBRARY.contains(steps));
+    let dir = scenario_with_library(&LIBRARY.replacen(steps, "steps = []", 1));
+    descent(dir.path())
+        .args(["check", "case.toml"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("procedure[3].steps: give 1 to 20 steps (0 given)"));
+}

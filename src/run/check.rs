@@ -129,7 +129,28 @@ pub fn describe(s: &Scenario) -> String {
         }
     }
     describe_malfunctions(&mut out, s);
+    describe_procedures(&mut out, s);
     out
+}
+
+/// The procedures alarms and malfunctions call, with their steps.
+fn describe_procedures(out: &mut String, s: &Scenario) {
+    if s.config.procedures.is_empty() {
+        return;
+    }
+    let _ = writeln!(out, "procedures (the console shows them when called; Enter or :step N checks a step):");
+    for procedure in s.config.procedures.iter() {
+        let _ = writeln!(
+            out,
+            "  {}: {}, called by {}",
+            procedure.id,
+            procedure.title,
+            procedure.caller.describe()
+        );
+        for (number, step) in procedure.steps.iter().enumerate() {
+            let _ = writeln!(out, "      {}. {step}", number + 1);
+        }
+    }
 }
 
 /// The scenario's malfunction library: what each does, what starts it and what the debrief

@@ -52,6 +52,8 @@ pub enum Action {
     Acknowledge,
     /// Answer the deploy go/no-go call.
     Call(Call),
+    /// Check off the next step of the procedure on screen.
+    CheckNextStep,
     /// The outcome panel: hide / show it; scroll it up / down a page.
     ToggleOutcome,
     OutcomeUp,
@@ -187,6 +189,19 @@ impl Default for App {
     }
 }
 
+/// What Enter and `:step` say when no procedure is on screen.
+pub const NO_PROCEDURE: &str = "no procedure is open: an alarm or a malfunction calls one";
+
+/// The procedure on screen: the latest called with a step left to check.
+pub fn current_procedure(sim: &Sim) -> Option<usize> {
+    sim.procedures()
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.is_open())
+        .max_by_key(|(index, p)| (p.called_ns, *index))
+        .map(|(index, _)| index)
+}
+
 /// How far PgUp / PgDn move the outcome panel.
 pub const OUTCOME_PAGE_ROWS: u16 = 8;
 
@@ -225,7 +240,7 @@ impl App {
             return Some(Effect::Interrupt);
         }
         if self.prompt.is_some() {
-            return self.update_prompt(action);
+            return self.update_prompt(action, sim);
         }
         if self.help {
             // Any key closes the help and does nothing else: `q` here must not quit.
@@ -310,6 +325,19 @@ impl App {
             }
             Action::Acknowledge => Some(Effect::Sim(Command::Acknowledge)),
             Action::Call(call) => Some(Effect::Call(call)),
+            Action::CheckNextStep => {
+                let next = current_procedure(sim).and_then(|index| {
+                    let step = sim.procedures()[index].next_step()?;
+                    Some(Command::CheckStep { procedure: sim.config().procedures[index].id.clone(), step })
+                });
+                match next {
+                    Some(command) => Some(Effect::Sim(command)),
+                    None => {
+                        self.say(NO_PROCEDURE);
+                        None
+                    }
+                }
+            }
             Action::OpenMark | Action::OpenSet => {
                 let kind = if action == Action::OpenMark { PromptKind::Mark } else { PromptKind::Set };
                 self.prompt = Some(Prompt::new(kind));
@@ -432,7 +460,7 @@ impl App {
         Some(Effect::Sim(Command::SetJetFault { jet: self.selected_jet, fault }))
     }
 
-    fn update_prompt(&mut self, action: Action) -> Option<Effect> {
+    fn update_prompt(&mut self, action: Action, sim: &Sim) -> Option<Effect> {
         let prompt = self.prompt.as_mut()?;
         match action {
             Action::PromptEdit(edit) => {
@@ -463,15 +491,15 @@ impl App {
                 let text = prompt.text.trim().to_string();
                 match prompt.kind {
                     PromptKind::Mark => Some(Effect::Sim(Command::Mark { note: text })),
-                    PromptKind::Set => self.submit_set(text),
+                    PromptKind::Set => self.submit_set(text, sim),
                 }
             }
             _ => None,
         }
     }
 
-    /// A `:` line: `rewind [SECONDS]` or `key=value`.
-    fn submit_set(&mut self, text: String) -> Option<Effect> {
+    /// A `:` line: `rewind [SECONDS]`, `step N` or `key=value`.
+    fn submit_set(&mut self, text: String, sim: &Sim) -> Option<Effect> {
         if text.is_empty() {
             return None;
         }
@@ -485,6 +513,18 @@ impl App {
                     Ok(seconds) if seconds.is_finite() && seconds > 0.0 => Effect::Rewind { seconds },
                     _ => Effect::Refused(format!("rewind takes seconds > 0, e.g. `rewind 30`, not `{n}`")),
                 },
+            });
+        }
+        if let Some(rest) = text.strip_prefix("step").filter(|r| r.starts_with(' ')) {
+            return Some(match (current_procedure(sim), rest.trim().parse::<usize>()) {
+                (None, _) => Effect::Refused(NO_PROCEDURE.to_string()),
+                (Some(index), Ok(step)) => {
+                    let procedure = sim.config().procedures[index].id.clone();
+                    Effect::Sim(Command::CheckStep { procedure, step })
+                }
+                (Some(_), Err(_)) => {
+                    Effect::Refused(format!("step takes a step number, e.g. `step 2`, not `{}`", rest.trim()))
+                }
             });
         }
         Some(match Override::parse(&text) {
@@ -583,6 +623,37 @@ mod tests {
         for c in text.chars() {
             assert_eq!(app.update(Action::PromptEdit(Edit::Insert(c)), sim), None);
         }
+    }
+
+    #[test]
+    fn enter_and_step_check_off_steps_of_the_open_procedure() {
+        let mut sim = sim();
+        let mut app = App::default();
+        assert_eq!(app.update(Action::CheckNextStep, &sim), None, "nothing called before the flight starts");
+        assert_eq!(app.status.as_deref(), Some(NO_PROCEDURE));
+        sim.advance_to(0, &mut ());
+        let index =
+            current_procedure(&sim).expect("bakry2022's deploy is predicted out of the envelope at entry");
+        assert_eq!(sim.config().procedures[index].id, "chute-envelope");
+        let check = |step| Some(Effect::Sim(Command::CheckStep { procedure: "chute-envelope".into(), step }));
+        assert_eq!(app.update(Action::CheckNextStep, &sim), check(1));
+        let Some(Effect::Sim(first)) = check(1) else { unreachable!() };
+        sim.apply(first, &mut ()).unwrap();
+        assert_eq!(app.update(Action::CheckNextStep, &sim), check(2), "the next step");
+        app.update(Action::OpenSet, &sim);
+        type_in(&mut app, &sim, "step 3");
+        assert_eq!(app.update(Action::PromptSubmit, &sim), check(3));
+        app.update(Action::OpenSet, &sim);
+        type_in(&mut app, &sim, "step two");
+        let Some(Effect::Refused(why)) = app.update(Action::PromptSubmit, &sim) else { panic!("refused") };
+        assert!(why.contains("step takes a step number"), "{why}");
+        for step in 2..=3 {
+            sim.apply(Command::CheckStep { procedure: "chute-envelope".into(), step }, &mut ()).unwrap();
+        }
+        assert_eq!(current_procedure(&sim), None, "every step checked: the panel closes");
+        app.update(Action::OpenSet, &sim);
+        type_in(&mut app, &sim, "step 1");
+        assert_eq!(app.update(Action::PromptSubmit, &sim), Some(Effect::Refused(NO_PROCEDURE.to_string())));
     }
 
     #[test]

@@ -321,9 +321,10 @@ pub const KEY_TABLE: &[HelpRow] = &[
     },
     HelpRow {
         keys: "Enter, Tab",
-        help: "in a prompt: submit, complete; Left/Right/Home/End/Del edit",
+        help: "check the procedure's next step; prompt: submit, complete",
         bindings: &[
             bind(Key::Code(KeyCode::Enter), Action::PromptSubmit, &[Prompt]),
+            bind(Key::Code(KeyCode::Enter), Action::CheckNextStep, FLYING),
             bind(Key::Code(KeyCode::Tab), Action::PromptComplete, &[Prompt]),
             edit(KeyCode::Backspace, Edit::Backspace),
             edit(KeyCode::Delete, Edit::Delete),

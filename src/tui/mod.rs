@@ -114,6 +114,8 @@ struct ConsoleFlight {
     /// The console's own lines at the top of the log (a restart, the scheduled events),
     /// for a rewind's fresh log too.
     opening: Vec<(Level, String)>,
+    /// Which procedures the log has announced as called.
+    announced: Vec<bool>,
 }
 
 /// A campaign case's drawn values, for the top of the log (its jet faults are among the
@@ -199,10 +201,30 @@ impl ConsoleFlight {
             notes: outputs.notes,
             replay_expected,
             opening,
+            announced: Vec::new(),
         };
         // Start the flight (the entry sample, the commands due at t = 0).
         current.advance_to(0);
         Ok(current)
+    }
+
+    /// A log line for each procedure called since the last frame, at the time it was called.
+    fn announce_procedures(&mut self) {
+        let sim = self.flight.sim();
+        let procedures = sim.config().procedures.clone();
+        let called: Vec<Option<i64>> = sim.procedures().iter().map(|p| p.called_ns).collect();
+        self.announced.resize(procedures.len(), false);
+        for (index, called_ns) in called.into_iter().enumerate() {
+            let Some(t_ns) = called_ns.filter(|_| !self.announced[index]) else { continue };
+            self.announced[index] = true;
+            let procedure = &procedures[index];
+            let text = format!(
+                "procedure: {} ({} steps; Enter or :step N checks one off)",
+                procedure.title,
+                procedure.steps.len()
+            );
+            self.flight.view_mut().note(descent_core::integrate::seconds(t_ns), Level::Info, text);
+        }
     }
 
     /// Whole steps up to `target_ns`; a journal that stops fitting hands over the controls.
@@ -337,6 +359,7 @@ impl Console {
                 self.debrief = self.current.debrief();
             }
             self.review_deploy_call();
+            self.current.announce_procedures();
             // SIGTERM/SIGHUP, or a terminal that went away: close down cleanly.
             if terminal::hung_up() || self.input.disconnected() {
                 self.terminal_gone = true;
@@ -542,6 +565,8 @@ impl Console {
                 self.app.paused = true;
                 self.pacer.pause();
                 self.meter.reset();
+                // The fresh log announces the procedures called up to here again.
+                self.current.announced.clear();
                 // The flight goes on: its debrief is made again when it ends, and shown.
                 self.debrief = None;
                 self.app.outcome_hidden = false;

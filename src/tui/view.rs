@@ -94,10 +94,16 @@ pub fn draw(frame: &mut Frame, screen: &Screen) {
     draw_charts(frame, charts, screen);
     draw_strip(frame, strip, screen);
     let alarms_height = alarm_panel_height(screen.sim.alarms().list().len(), right.height);
-    let [readouts, jets, alarms, log] = Layout::vertical([
+    let procedure = crate::tui::app::current_procedure(screen.sim);
+    let procedure_height = procedure.map_or(0, |index| {
+        let steps = screen.sim.config().procedures[index].steps.len() as u16;
+        (steps + 2).min(right.height.saturating_sub(7 + 6 + alarms_height + 3))
+    });
+    let [readouts, jets, alarms, procedure_area, log] = Layout::vertical([
         Constraint::Length(7),
         Constraint::Length(6),
         Constraint::Length(alarms_height),
+        Constraint::Length(procedure_height),
         Constraint::Min(3),
     ])
     .areas(right);
@@ -105,6 +111,9 @@ pub fn draw(frame: &mut Frame, screen: &Screen) {
     draw_jets(frame, jets, screen);
     if alarms_height > 0 {
         draw_alarms(frame, alarms, screen);
+    }
+    if let Some(index) = procedure.filter(|_| procedure_height >= 3) {
+        draw_procedure(frame, procedure_area, screen, index);
     }
     draw_log(frame, log, screen);
     draw_footer(frame, footer, screen);
@@ -121,6 +130,35 @@ fn alarm_panel_height(alarms: usize, column_height: u16) -> u16 {
     let room = column_height.saturating_sub(7 + 6 + 5);
     let wanted = if alarms == 0 { 0 } else { 2 + alarms.min(5) as u16 };
     if room >= 3 { wanted.min(room) } else { 0 }
+}
+
+/// The procedure on screen: its steps, checked `[x]` with their time or open `[ ]`, the
+/// next one marked `>` (what Enter checks).
+fn draw_procedure(frame: &mut Frame, area: Rect, s: &Screen, index: usize) {
+    let procedure = &s.sim.config().procedures[index];
+    let progress = &s.sim.procedures()[index];
+    let next = progress.next_step();
+    let width = area.width.saturating_sub(2) as usize;
+    let lines: Vec<Line> = procedure
+        .steps
+        .iter()
+        .zip(&progress.checked_ns)
+        .enumerate()
+        .map(|(i, (step, checked))| {
+            let number = i + 1;
+            let (mark, style) = match checked {
+                Some(_) => ("[x]", Style::default().add_modifier(Modifier::DIM)),
+                None if next == Some(number) => ("[ ]", s.theme.fg(Color::Cyan).add_modifier(Modifier::BOLD)),
+                None => ("[ ]", Style::default()),
+            };
+            let pointer = if next == Some(number) { '>' } else { ' ' };
+            let text = format!("{pointer}{number} {mark} {step}");
+            Line::from(Span::styled(shorten_end(&text, width), style))
+        })
+        .collect();
+    let title = format!("{} (Enter: step {})", procedure.title, next.unwrap_or(0));
+    let block = Block::bordered().title(shorten_end(&title, width));
+    frame.render_widget(Paragraph::new(lines).block(block), area);
 }
 
 /// The alarms, those waiting for an acknowledgement first, then the newest: time, class,
@@ -196,6 +234,15 @@ impl<'a> Fitted<'a> {
         }
         Line::from(self.pieces.into_iter().map(|(_, s)| s).collect::<Vec<_>>())
     }
+}
+
+/// `text` cut to `max` characters by an ellipsis at the end (a step keeps its start).
+fn shorten_end(text: &str, max: usize) -> String {
+    if text.chars().count() <= max {
+        return text.to_string();
+    }
+    let kept: String = text.chars().take(max.saturating_sub(3)).collect();
+    format!("{kept}...")
 }
 
 /// `text` cut to `max` characters by an ellipsis in the middle (paths keep both ends).

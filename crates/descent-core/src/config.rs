@@ -207,6 +207,8 @@ pub struct Config {
     pub malfunctions: Arc<Vec<crate::malfunction::Malfunction>>,
     pub sample_every_ns: i64,
     pub rehearsal: Rehearsal,
+    /// The procedures alarms and malfunctions call; shared like the events.
+    pub procedures: Arc<Vec<crate::procedure::Procedure>>,
 }
 
 /// What a rehearsal asks of the operator beside flying.

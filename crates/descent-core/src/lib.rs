@@ -20,5 +20,6 @@ pub mod integrate;
 pub mod malfunction;
 pub mod model;
 pub mod motion;
+pub mod procedure;
 pub mod reference;
 pub mod sim;

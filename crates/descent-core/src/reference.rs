@@ -146,6 +146,7 @@ pub fn bakry2022() -> Config {
         malfunctions: Arc::new(Vec::new()),
         sample_every_ns: ticks(0.1),
         rehearsal: crate::config::Rehearsal::default(),
+        procedures: Arc::new(Vec::new()),
     }
 }
 

@@ -94,13 +94,21 @@ mod tests {
         for name in descent_core::reference::NAMES {
             let loaded = crate::load(name, &[]).unwrap();
             let reference = descent_core::reference::named(name).unwrap();
-            assert_eq!(loaded.config, reference, "{name}");
+            // The reference is the flight; the shipped files add the library's procedures.
+            assert_eq!(loaded.config.procedures.len(), 5, "{name}");
+            let flight =
+                descent_core::config::Config { procedures: reference.procedures.clone(), ..loaded.config };
+            assert_eq!(flight, reference, "{name}");
         }
         let dispersed = crate::load("bakry2022-dispersed", &[]).unwrap();
         let base = descent_core::reference::bakry2022();
         assert_eq!(
             dispersed.config,
-            descent_core::config::Config { name: dispersed.config.name.clone(), ..base }
+            descent_core::config::Config {
+                name: dispersed.config.name.clone(),
+                procedures: dispersed.config.procedures.clone(),
+                ..base
+            }
         );
     }
 

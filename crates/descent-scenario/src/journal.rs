@@ -229,6 +229,7 @@ pub enum JournalCommand {
     Mark { note: String },
     Acknowledge,
     GoNoGo { call: Call },
+    CheckStep { procedure: String, step: usize },
 }
 
 impl From<&Command> for JournalCommand {
@@ -247,6 +248,9 @@ impl From<&Command> for JournalCommand {
             Command::Mark { note } => JournalCommand::Mark { note: note.clone() },
             Command::Acknowledge => JournalCommand::Acknowledge,
             Command::GoNoGo(call) => JournalCommand::GoNoGo { call: *call },
+            Command::CheckStep { procedure, step } => {
+                JournalCommand::CheckStep { procedure: procedure.clone(), step: *step }
+            }
         }
     }
 }
@@ -292,6 +296,9 @@ impl JournalCommand {
             JournalCommand::Mark { note } => Command::Mark { note: note.clone() },
             JournalCommand::Acknowledge => Command::Acknowledge,
             JournalCommand::GoNoGo { call } => Command::GoNoGo(*call),
+            JournalCommand::CheckStep { procedure, step } => {
+                Command::CheckStep { procedure: procedure.clone(), step: *step }
+            }
         })
     }
 }

@@ -14,6 +14,8 @@ use descent_core::integrate::ticks;
 use descent_core::malfunction::{
     Comparison, Condition, Expectation, ExpectedCommand, FaultAction, Malfunction, Quantity, Sensor, Trigger,
 };
+use descent_core::procedure::{Caller, Procedure};
+use descent_core::sim::AlarmKind;
 
 /// The largest sensor bias a malfunction may give (rad or rad/s): beyond it no sensor reads.
 pub const MAX_BIAS: f64 = 1.0;
@@ -72,12 +74,32 @@ pub struct RawExpect {
     pub within_s: Option<f64>,
 }
 
-/// A library file: its `[[malfunction]]` entries.
+/// `[[procedure]]` as written: what calls it (an alarm's topic or a malfunction's id) and
+/// its numbered steps.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawProcedure {
+    pub id: String,
+    #[serde(default)]
+    pub title: String,
+    pub alarm: Option<String>,
+    pub malfunction: Option<String>,
+    #[serde(default)]
+    pub steps: Vec<String>,
+}
+
+/// The most steps a procedure may have, and the longest a step may be.
+pub const MAX_STEPS: usize = 20;
+pub const MAX_STEP_CHARS: usize = 200;
+
+/// A library file: its `[[malfunction]]` and `[[procedure]]` entries.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawLibraryFile {
     #[serde(default)]
     pub(super) malfunction: Vec<RawMalfunction>,
+    #[serde(default)]
+    pub(super) procedure: Vec<RawProcedure>,
 }
 
 /// One checked malfunction of the library.
@@ -114,6 +136,8 @@ impl Entry {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Library {
     pub entries: Vec<Entry>,
+    /// Every procedure, armed or not: alarms and malfunctions call them in every flight.
+    pub procedures: Vec<Procedure>,
 }
 
 impl Library {
@@ -145,6 +169,7 @@ pub(super) fn located(origin: &str, text: &str, problems: Vec<(KeyPath, String)>
 /// One list of raw entries (the scenario's, or a library file's) with where they came from.
 pub(super) struct Written<'a> {
     pub entries: &'a [RawMalfunction],
+    pub procedures: &'a [RawProcedure],
     pub origin: String,
 }
 
@@ -181,9 +206,77 @@ pub(super) fn check(lists: &[Written<'_>], checkers: &mut [Checker]) -> Library 
             }
         }
     }
-    let library = Library { entries };
+    let mut library = Library { entries, procedures: Vec::new() };
     check_after_cycles(&library, lists, checkers);
+    library.procedures = check_procedures(lists, &all_ids, checkers);
     library
+}
+
+/// The procedures of every list: unique ids, one caller (a known alarm topic, or a
+/// malfunction of the library), 1 to 20 steps of text.
+fn check_procedures(
+    lists: &[Written<'_>],
+    malfunction_ids: &[&str],
+    checkers: &mut [Checker],
+) -> Vec<Procedure> {
+    let mut seen: Vec<&str> = Vec::new();
+    let mut procedures = Vec::new();
+    for (list, c) in lists.iter().zip(checkers.iter_mut()) {
+        for (index, raw) in list.procedures.iter().enumerate() {
+            let field = |name: &str| key(&format!("procedure[{index}].{name}"));
+            if seen.contains(&raw.id.as_str()) {
+                c.problem(&field("id"), format!("`{}` is already the id of another procedure", raw.id));
+            }
+            seen.push(&raw.id);
+            check_id(&raw.id, &field("id"), c);
+            let caller = match (&raw.alarm, &raw.malfunction) {
+                (Some(topic), None) => match AlarmKind::TOPICS.iter().find(|t| **t == topic.as_str()) {
+                    Some(known) => Some(Caller::Alarm(known)),
+                    None => {
+                        let topics = AlarmKind::TOPICS.join(", ");
+                        c.problem(
+                            &field("alarm"),
+                            format!("unknown alarm `{}`: one of {topics}", cap_echo(topic)),
+                        );
+                        None
+                    }
+                },
+                (None, Some(id)) if malfunction_ids.contains(&id.as_str()) => {
+                    Some(Caller::Malfunction(id.clone()))
+                }
+                (None, Some(id)) => {
+                    c.problem(
+                        &field("malfunction"),
+                        format!("no malfunction `{}` in the library", cap_echo(id)),
+                    );
+                    None
+                }
+                _ => {
+                    c.problem(&field("id"), "give exactly one caller: `alarm` or `malfunction`");
+                    None
+                }
+            };
+            if raw.steps.is_empty() || raw.steps.len() > MAX_STEPS {
+                c.problem(
+                    &field("steps"),
+                    format!("give 1 to {MAX_STEPS} steps ({} given)", raw.steps.len()),
+                );
+            }
+            for (number, step) in raw.steps.iter().enumerate() {
+                if step.trim().is_empty() || step.chars().count() > MAX_STEP_CHARS {
+                    c.problem(
+                        &field(&format!("steps[{number}]")),
+                        format!("a step is 1 to {MAX_STEP_CHARS} characters of text"),
+                    );
+                }
+            }
+            if let Some(caller) = caller {
+                let title = if raw.title.is_empty() { raw.id.clone() } else { raw.title.clone() };
+                procedures.push(Procedure { id: raw.id.clone(), title, caller, steps: raw.steps.clone() });
+            }
+        }
+    }
+    procedures
 }
 
 fn key(text: &str) -> KeyPath {

@@ -18,6 +18,9 @@ pub struct RawScenario {
     /// The scenario's own `[[malfunction]]` entries.
     #[serde(default)]
     pub malfunction: Vec<crate::library::RawMalfunction>,
+    /// The scenario's own `[[procedure]]` entries.
+    #[serde(default)]
+    pub procedure: Vec<crate::library::RawProcedure>,
     pub scenario: RawMeta,
     pub planet: RawPlanet,
     pub atmosphere: RawAtmosphere,

@@ -121,6 +121,7 @@ impl Scenario {
     fn keep_malfunctions_of(&mut self, base: &Scenario) {
         self.malfunctions = base.malfunctions.clone();
         self.config.malfunctions = base.config.malfunctions.clone();
+        self.config.procedures = base.config.procedures.clone();
     }
 }
 
@@ -190,7 +191,9 @@ fn build_from(
     };
     let mut scenario = check(&raw, table, &mut checker, source.clone(), overrides.clone(), doc.clone());
     if let (Some(scenario), Some(read)) = (scenario.as_mut(), reader) {
-        scenario.malfunctions = Arc::new(load_malfunctions(&raw, read, &source, &mut checker)?);
+        let library = load_malfunctions(&raw, read, &source, &mut checker)?;
+        scenario.config.procedures = Arc::new(library.procedures.clone());
+        scenario.malfunctions = Arc::new(library);
     }
     if check_events && let Some(scenario) = &scenario {
         check_set_events(scenario, &mut checker);
@@ -239,16 +242,19 @@ fn load_malfunctions(
         },
         None => None,
     };
-    let mut lists = vec![Written { entries: &raw.malfunction, origin: source.label() }];
-    if let Some((origin, (_, entries))) = &file {
-        lists.push(Written { entries, origin: origin.clone() });
+    let mut lists =
+        vec![Written { entries: &raw.malfunction, procedures: &raw.procedure, origin: source.label() }];
+    if let Some((origin, (_, entries, procedures))) = &file {
+        lists.push(Written { entries, procedures, origin: origin.clone() });
     }
     let mut checkers = vec![std::mem::take(checker), Checker::default()];
     let library = check(&lists, &mut checkers);
     let file_problems = checkers.pop().map(|c| c.problems).unwrap_or_default();
     *checker = checkers.pop().unwrap_or_default();
     match file {
-        Some((origin, (text, _))) if !file_problems.is_empty() => Err(located(&origin, &text, file_problems)),
+        Some((origin, (text, _, _))) if !file_problems.is_empty() => {
+            Err(located(&origin, &text, file_problems))
+        }
         _ => Ok(library),
     }
 }
@@ -266,7 +272,8 @@ fn read_library_file(
     name: &str,
     read: &dyn Fn(&str) -> Result<String, TableReadError>,
     origin: &str,
-) -> Result<(String, Vec<super::library::RawMalfunction>), LibraryFileError> {
+) -> Result<(String, Vec<super::library::RawMalfunction>, Vec<super::library::RawProcedure>), LibraryFileError>
+{
     let text =
         read(name).map_err(|e| LibraryFileError::Unreadable(format!("cannot read `{name}`: {}", e.0)))?;
     let (opened, limit) = (crate::load::tables_at_most(&text), crate::load::SCENARIO_TABLE_LIMIT);
@@ -285,7 +292,7 @@ fn read_library_file(
             let message = e.inner().message().trim().replace("expected f64", "expected a number");
             LibraryFileError::Invalid(super::library::located(origin, &text, vec![(key, message)]))
         })?;
-    Ok((text, raw.malfunction))
+    Ok((text, raw.malfunction, raw.procedure))
 }
 
 /// Whether `scenario` accepts `value` at `key` (why not, if it does not): a dispersion's
@@ -519,6 +526,7 @@ fn check(
         malfunctions: Arc::new(Vec::new()),
         sample_every_ns,
         rehearsal,
+        procedures: Arc::new(Vec::new()),
     };
     Some(Scenario {
         config,

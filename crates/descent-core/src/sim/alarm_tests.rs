@@ -144,3 +144,34 @@ fn a_prediction_is_reviewed_every_second_and_clears_when_it_no_longer_holds() {
     let cleared = changes.iter().find(|c| c.1 == AlarmChange::Cleared).expect("the law brings it back");
     assert!(cleared.0 >= ticks(5.0) && cleared.0 <= ticks(6.0) + ticks(0.01), "{changes:?}");
 }
+
+#[test]
+fn an_alarm_and_a_malfunction_call_their_procedures_whose_steps_are_checked_off_as_commands() {
+    use crate::procedure::{Caller, Procedure};
+    let mut config = reference::averaging();
+    let procedure = |id: &str, caller: Caller| Procedure {
+        id: id.into(),
+        title: id.into(),
+        caller,
+        steps: vec!["a".into(), "b".into()],
+    };
+    config.procedures = Arc::new(vec![
+        procedure("failed", Caller::Alarm("jet_failed_off")),
+        procedure("stuck", Caller::Alarm("jet_stuck_on")),
+        procedure("by-id", Caller::Malfunction("m".into())),
+    ]);
+    config.malfunctions = Arc::new(vec![at(20.0, vec![FaultAction::FailOff(JetId::RollMinus)])]);
+    let mut sim = PaperSim::new(config);
+    sim.advance_to(ticks(10.0), &mut ());
+    let check = |step| Command::CheckStep { procedure: "failed".into(), step };
+    assert!(sim.apply(check(1), &mut ()).unwrap_err().to_string().contains("has not been called"));
+    assert!(sim.procedures().iter().all(|p| p.called_ns.is_none()));
+    sim.advance_to(ticks(20.0), &mut ());
+    let called: Vec<Option<i64>> = sim.procedures().iter().map(|p| p.called_ns).collect();
+    assert_eq!(called, [Some(ticks(20.0)), None, Some(ticks(20.0))]);
+    sim.advance_to(ticks(21.0), &mut ());
+    sim.apply(check(2), &mut ()).unwrap();
+    assert_eq!(sim.procedures()[0].checked_ns, [None, Some(ticks(21.0))]);
+    assert_eq!(sim.journal().last().map(|e| &e.command), Some(&check(2)));
+    assert!(sim.apply(check(3), &mut ()).is_err());
+}

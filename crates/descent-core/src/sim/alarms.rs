@@ -41,6 +41,35 @@ pub enum AlarmKind {
 }
 
 impl AlarmKind {
+    /// Every topic, as a procedure names the alarms that call it.
+    pub const TOPICS: [&'static str; 9] = [
+        "jet_stuck_on",
+        "jet_failed_off",
+        "jet_degraded",
+        "criteria_predicted",
+        "envelope_predicted",
+        "sensor_disagree",
+        "k_alpha_bound",
+        "phase_rate_slow",
+        "branch_left",
+    ];
+
+    /// What the alarm is about, whichever jet or sensor it names.
+    pub fn topic(self) -> &'static str {
+        let index = match self {
+            AlarmKind::JetStuckOn(_) => 0,
+            AlarmKind::JetFailedOff(_) => 1,
+            AlarmKind::JetDegraded(_) => 2,
+            AlarmKind::CriteriaPredicted => 3,
+            AlarmKind::EnvelopePredicted => 4,
+            AlarmKind::SensorDisagree(_) => 5,
+            AlarmKind::KAlphaBound => 6,
+            AlarmKind::PhaseRateSlow => 7,
+            AlarmKind::BranchLeft => 8,
+        };
+        Self::TOPICS[index]
+    }
+
     pub fn class(self) -> AlarmClass {
         match self {
             AlarmKind::JetStuckOn(_) | AlarmKind::CriteriaPredicted => AlarmClass::Warning,

@@ -58,6 +58,9 @@ impl<S: Reconfigurable> AnySim<S> {
     pub fn t_ns(&self) -> i64 {
         on_model!(self, sim => sim.t_ns())
     }
+    pub fn procedures(&self) -> &[crate::procedure::Progress] {
+        on_model!(self, sim => sim.procedures())
+    }
     pub fn go_no_go(&self) -> &super::GoNoGo {
         on_model!(self, sim => sim.go_no_go())
     }

@@ -21,6 +21,8 @@ pub enum Command {
     Acknowledge,
     /// The answer to the deploy go/no-go call, once the flight has asked for it.
     GoNoGo(Call),
+    /// Check off step `step` (from 1) of a procedure that has been called.
+    CheckStep { procedure: String, step: usize },
 }
 
 impl Command {
@@ -37,6 +39,7 @@ impl Command {
             Command::Mark { note } => format!("mark: {note}"),
             Command::Acknowledge => "alarms acknowledged".to_string(),
             Command::GoNoGo(call) => format!("deploy call: {}", call.name()),
+            Command::CheckStep { procedure, step } => format!("procedure {procedure}: step {step} done"),
         }
     }
 }

@@ -162,6 +162,8 @@ pub struct Sim<M: AttitudeModel, S: Reconfigurable> {
     next_prediction_ns: i64,
     /// The deploy go/no-go call.
     go_no_go: GoNoGo,
+    /// Each procedure's progress, in the config's order.
+    procedures: Vec<crate::procedure::Progress>,
     /// `advance_to` stops at the step that asks for the call (a console waiting for it).
     stops_at_call: bool,
 }
@@ -218,6 +220,7 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             alarms: Alarms::default(),
             next_prediction_ns: 0,
             go_no_go: GoNoGo::default(),
+            procedures: config.procedures.iter().map(crate::procedure::Progress::new).collect(),
             stops_at_call: false,
             scenario,
         }
@@ -288,6 +291,11 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
     }
     pub fn alarms(&self) -> &Alarms {
         &self.alarms
+    }
+
+    /// Each procedure's progress, in the order of `config().procedures`.
+    pub fn procedures(&self) -> &[crate::procedure::Progress] {
+        &self.procedures
     }
 
     /// The deploy go/no-go call: when it was asked for, and the answer.
@@ -725,6 +733,11 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             Command::GoNoGo(call) => {
                 self.go_no_go.answer(self.t_ns, *call).map_err(CommandError::Invalid)?;
             }
+            Command::CheckStep { procedure, step } => {
+                let procedures = &self.scenario.config().procedures;
+                crate::procedure::check_step(procedures, &mut self.procedures, procedure, *step, self.t_ns)
+                    .map_err(CommandError::Invalid)?;
+            }
             Command::Acknowledge => {
                 for index in self.alarms.acknowledge_all(self.t_ns) {
                     observer.alarm(self.t_ns, &self.alarms.list()[index], AlarmChange::Acknowledged);
@@ -1025,6 +1038,16 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
     fn raise_alarm<O: Observer + ?Sized>(&mut self, kind: AlarmKind, text: String, observer: &mut O) {
         if let Some(index) = self.alarms.raise(kind, text, self.t_ns) {
             observer.alarm(self.t_ns, &self.alarms.list()[index], AlarmChange::Raised);
+            let topic = kind.topic();
+            self.call_procedures(|caller| *caller == crate::procedure::Caller::Alarm(topic));
+        }
+    }
+
+    /// Marks called the procedures `calls` picks (a driver shows them from `procedures()`).
+    fn call_procedures(&mut self, calls: impl Fn(&crate::procedure::Caller) -> bool) {
+        let procedures = &self.scenario.config().procedures;
+        if !procedures.is_empty() {
+            crate::procedure::call(procedures, &mut self.procedures, self.t_ns, calls);
         }
     }
 
@@ -1132,6 +1155,10 @@ impl<M: AttitudeModel, S: Reconfigurable> Sim<M, S> {
             self.malfunctions.mark_started(&list, index, self.t_ns);
             self.start_malfunction(&list[index], observer);
             observer.malfunction(&MalfunctionStart { t_ns: self.t_ns, index, id: &list[index].id });
+            let id = &list[index].id;
+            self.call_procedures(
+                |caller| matches!(caller, crate::procedure::Caller::Malfunction(m) if m == id),
+            );
             started = true;
         }
         started

@@ -207,7 +207,7 @@ pub(super) fn is_corrective_command(command: &Command) -> bool {
         Command::SetJetFault { .. } | Command::SetControl(_) | Command::Set { .. } | Command::Fire { .. } => {
             true
         }
-        Command::Mark { .. } | Command::Acknowledge | Command::GoNoGo(_) => false,
+        Command::Mark { .. } | Command::Acknowledge | Command::GoNoGo(_) | Command::CheckStep { .. } => false,
     }
 }
 
