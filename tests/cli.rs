@@ -1082,3 +1082,25 @@ fn check_names_the_inputs_only_other_models_read() {
     );
     assert_eq!(note("six_dof"), None);
 }
+
+/// A journal whose flight was killed has no recorded end: its headless replay says so.
+#[test]
+fn the_replay_of_a_journal_without_an_end_says_there_is_nothing_to_check() {
+    let dir = tempfile::tempdir().unwrap();
+    let journal = dir.path().join("k.journal.toml");
+    descent()
+        .args(["sim", "bakry2022", "--no-record", "--quiet", "--set", "end.max_time_s=5", "--journal"])
+        .arg(&journal)
+        .assert()
+        .code(1);
+    let text = std::fs::read_to_string(&journal).unwrap();
+    let killed = &text[..text.find("[expected]").expect("an end recorded")];
+    std::fs::write(&journal, killed).unwrap();
+    descent()
+        .arg("replay")
+        .arg(&journal)
+        .arg("--no-record")
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("the journal recorded no end (its flight was killed)"));
+}

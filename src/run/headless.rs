@@ -70,6 +70,7 @@ pub fn fly(scenario: Scenario, output: &OutputOptions, launch: Launch<'_>) -> Re
     };
     let mut flight = Flight::new(scenario, (), outputs.recorders);
     let mut expected = None;
+    let replaying = matches!(launch, Launch::Replay(..));
     match launch {
         Launch::Replay(replayer, verifying) => {
             expected = replayer.expected.clone();
@@ -126,6 +127,11 @@ pub fn fly(scenario: Scenario, output: &OutputOptions, launch: Launch<'_>) -> Re
     }
     if let Some(verification) = flight.verification() {
         return report_verification(&verification, output, &interrupt, summary);
+    }
+    if replaying && expected.is_none() && !output.quiet {
+        say(
+            "the journal recorded no end (its flight was killed): the replay flew on to the flight's own end, with nothing to check it against",
+        );
     }
     // A replay the user stopped (Ctrl-C) is not expected to match.
     if let Some(expected) = expected.filter(|_| !interrupt.requested()) {

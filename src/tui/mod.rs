@@ -309,6 +309,8 @@ struct Console {
     debrief: Option<Debrief>,
     /// The external law, reset for every flight (a restart) of the console.
     law: Option<LawHandle>,
+    /// The terminal is below the console's size: the flight waits.
+    held_small: bool,
 }
 
 impl Console {
@@ -338,6 +340,7 @@ impl Console {
             options,
             debrief: None,
             law,
+            held_small: false,
         })
     }
 
@@ -348,7 +351,13 @@ impl Console {
     fn run(&mut self, terminal: &mut DefaultTerminal) -> std::io::Result<()> {
         while !self.app.quitting {
             let frame_start = self.now_s();
-            self.advance(frame_start);
+            let small = terminal
+                .size()
+                .is_ok_and(|size| size.width < view::MIN_WIDTH || size.height < view::MIN_HEIGHT);
+            self.hold_while_small(small);
+            if !small {
+                self.advance(frame_start);
+            }
             self.app.tick();
             if let Some((level, text)) = self.current.replay_verdict() {
                 self.log(level, text.clone());
@@ -645,6 +654,25 @@ impl Console {
                 self.resume();
             }
             _ => {}
+        }
+    }
+
+    /// Behind "terminal too small" the flight does not fly: it waits, paused, until the
+    /// terminal is big enough again (then it flies on unless the operator had paused it).
+    fn hold_while_small(&mut self, small: bool) {
+        if small == self.held_small {
+            return;
+        }
+        self.held_small = small;
+        if self.app.paused {
+            return;
+        }
+        if small {
+            self.pacer.pause();
+            self.meter.reset();
+            self.log(Level::Warning, "terminal too small: paused until it is 80x24 again");
+        } else {
+            self.resume();
         }
     }
 

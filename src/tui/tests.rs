@@ -202,10 +202,14 @@ fn state_time_help_and_quit_stay_visible_at_every_width() {
 #[test]
 fn below_80x24_the_console_says_it_is_too_small() {
     let (sim, flight) = flown_to(1.0, &[]);
-    for (width, height) in [(79, 24), (80, 23), (40, 10)] {
+    for (width, height) in [(79, 24), (80, 23), (40, 10), (30, 10)] {
         let text = screen_text(&render(width, height, &App::default(), &sim, &flight, COLOR)).concat();
-        let expected = format!("terminal too small: {width}x{height}, need 80x24");
-        assert!(text.contains(&expected), "{width}x{height}: {text}");
+        // Wrapped at spaces: every word is there, in order.
+        let words: Vec<String> = text.split_whitespace().map(str::to_string).collect();
+        let expected =
+            format!("terminal too small: {width}x{height}, need 80x24; the flight is paused until then");
+        let wanted: Vec<&str> = expected.split_whitespace().collect();
+        assert_eq!(words, wanted, "{width}x{height}: the whole message, wrapped: {text}");
     }
 }
 
@@ -300,4 +304,16 @@ fn at_80x24_the_outcome_scrolls_to_its_score_and_esc_hides_it() {
     let roomy = rows(&render_with(160, 48, &App::default(), &sim, &flight, COLOR, None, Some(&debrief)));
     assert!(roomy.iter().any(|r| r.contains("┌outcome─")), "{}", roomy.join("\n"));
     assert!(roomy.iter().any(|r| r.contains("score ")), "it all fits at 160x48");
+}
+
+#[test]
+fn the_header_names_the_scenario_first_and_control_off_shows_no_law_parameter() {
+    let (mut sim, flight) = flown_to(5.0, &[]);
+    let narrow = screen_text(&render(80, 24, &App::default(), &sim, &flight, COLOR)).concat();
+    assert!(narrow.contains(" bakry2022 ") && !narrow.contains(" descent "), "{narrow}");
+    sim.apply(descent_core::sim::Command::SetControl(descent_core::control::ControlMode::Off), &mut ())
+        .unwrap();
+    let wide = screen_text(&render(160, 48, &App::default(), &sim, &flight, COLOR)).concat();
+    assert!(wide.contains("| control off |"), "{wide}");
+    assert!(!wide.contains("control off a_alpha"), "{wide}");
 }

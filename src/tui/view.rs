@@ -201,10 +201,15 @@ fn draw_alarms(frame: &mut Frame, area: Rect, s: &Screen) {
 }
 
 fn draw_too_small(frame: &mut Frame, area: Rect) {
-    let text = format!("terminal too small: {}x{}, need {MIN_WIDTH}x{MIN_HEIGHT}", area.width, area.height);
-    let y = area.y + area.height / 2;
-    let line = Rect { x: area.x, y, width: area.width, height: 1.min(area.height) };
-    frame.render_widget(Paragraph::new(text).alignment(Alignment::Center).wrap(Wrap { trim: true }), line);
+    let text = format!(
+        "terminal too small: {}x{}, need {MIN_WIDTH}x{MIN_HEIGHT}; the flight is paused until then",
+        area.width, area.height
+    );
+    // Wrapped over as many rows as it takes, centred.
+    let rows = (text.chars().count() as u16).div_ceil(area.width.max(1)).saturating_add(1).min(area.height);
+    let y = area.y + area.height.saturating_sub(rows) / 2;
+    let lines = Rect { x: area.x, y, width: area.width, height: rows };
+    frame.render_widget(Paragraph::new(text).alignment(Alignment::Center).wrap(Wrap { trim: true }), lines);
 }
 
 /// Pieces of a line with priorities: the lowest go first when the line is too narrow.
@@ -321,8 +326,10 @@ fn draw_header(frame: &mut Frame, area: Rect, s: &Screen) {
     .add_modifier(Modifier::BOLD | Modifier::REVERSED);
     let bold = Style::default().add_modifier(Modifier::BOLD);
     let mut line1 = Fitted::new();
-    line1.push(4, Span::styled(" descent ", bold));
-    line1.push(3, Span::raw(format!("{} ", shorten_middle(&sim.config().name, 28))));
+    // Narrow, the scenario's name and the time to go outrank the program's name and the
+    // margin (a BEHIND reading stays: it says the warp is not kept).
+    line1.push(2, Span::styled(" descent ", bold));
+    line1.push(6, Span::raw(format!(" {} ", shorten_middle(&sim.config().name, 28))));
     line1.push(10, Span::styled(format!(" {state} "), state_style));
     if s.app.replaying {
         line1.push(9, Span::styled(" REPLAY ", s.theme.highlight(Color::Magenta)));
@@ -347,16 +354,18 @@ fn draw_header(frame: &mut Frame, area: Rect, s: &Screen) {
         line1.push(5, Span::raw(format!("  to go \u{2248}{time_s:.0} s / {:.1} km", height_m * 1e-3)));
     }
     line1.push(8, Span::raw(format!("  warp {}", s.pace.warp)));
-    line1.push(7, pace_span(s));
+    let pace_priority = if matches!(s.pace.reading, PaceReading::Behind(_)) { 8 } else { 4 };
+    line1.push(pace_priority, pace_span(s));
     let control = match (sim.control_mode(), s.app.selected_parameter(sim)) {
         (descent_core::control::ControlMode::Manual, _) => format!("manual, {} ms pulses", s.app.pulse_ms),
-        (mode, Some(parameter)) => format!(
+        // Off and external have no parameter of ours to show.
+        (mode, Some(parameter)) if mode.law().is_some() => format!(
             "{} {}={}",
             mode.name(),
             parameter.short_name(),
             sim.config().control.law_values.get(parameter.key)
         ),
-        (mode, None) => mode.name().to_string(),
+        (mode, _) => mode.name().to_string(),
     };
     let mut line2 = Fitted::new();
     line2.push(6, Span::raw(format!(" {}", integrator_label(sim))));
