@@ -465,8 +465,12 @@ impl App {
         match action {
             Action::PromptEdit(edit) => {
                 self.status = None;
+                let full = matches!(edit, Edit::Insert(_)) && prompt.is_full();
                 let history = if prompt.kind == PromptKind::Set { self.set_history.as_slice() } else { &[] };
                 prompt.edit(edit, history);
+                if full {
+                    self.say(format!("the line is full ({} characters)", super::prompt::MAX_CHARS));
+                }
                 None
             }
             Action::PromptComplete if prompt.kind == PromptKind::Set => {
@@ -498,7 +502,7 @@ impl App {
         }
     }
 
-    /// A `:` line: `rewind [SECONDS]`, `step N` or `key=value`.
+    /// A `:` line: `rewind [SECONDS]`, `goto T`, `step N` or `key=value`.
     fn submit_set(&mut self, text: String, sim: &Sim) -> Option<Effect> {
         if text.is_empty() {
             return None;
@@ -513,6 +517,19 @@ impl App {
                     Ok(seconds) if seconds.is_finite() && seconds > 0.0 => Effect::Rewind { seconds },
                     _ => Effect::Refused(format!("rewind takes seconds > 0, e.g. `rewind 30`, not `{n}`")),
                 },
+            });
+        }
+        if let Some(rest) = text.strip_prefix("goto").filter(|r| r.is_empty() || r.starts_with(' ')) {
+            let now_s = sim.time_s();
+            return Some(match rest.trim().parse::<f64>() {
+                Ok(to_s) if (0.0..now_s).contains(&to_s) => Effect::Rewind { seconds: now_s - to_s },
+                Ok(to_s) if to_s.is_finite() && to_s >= now_s => {
+                    Effect::Refused(format!("goto goes back: t = {to_s} s is not before t = {now_s:.3} s"))
+                }
+                _ => Effect::Refused(format!(
+                    "goto takes a sim time in seconds, e.g. `goto 40`, not `{}`",
+                    rest.trim()
+                )),
             });
         }
         if let Some(rest) = text.strip_prefix("step").filter(|r| r.starts_with(' ')) {
@@ -623,6 +640,30 @@ mod tests {
         for c in text.chars() {
             assert_eq!(app.update(Action::PromptEdit(Edit::Insert(c)), sim), None);
         }
+    }
+
+    #[test]
+    fn goto_flies_back_to_a_sim_time_and_a_full_line_says_so() {
+        let mut sim = sim();
+        sim.advance_to(ticks(30.0), &mut ());
+        let mut app = App::default();
+        let submit = |app: &mut App, line: &str| {
+            app.update(Action::OpenSet, &sim);
+            type_in(app, &sim, line);
+            app.update(Action::PromptSubmit, &sim)
+        };
+        assert_eq!(submit(&mut app, "goto 12"), Some(Effect::Rewind { seconds: 18.0 }));
+        for (line, why) in
+            [("goto 45", "goto goes back"), ("goto x", "goto takes a sim time"), ("goto -1", "goto takes")]
+        {
+            let Some(Effect::Refused(said)) = submit(&mut app, line) else { panic!("{line} refused") };
+            assert!(said.contains(why), "{line}: {said}");
+        }
+        app.update(Action::OpenMark, &sim);
+        type_in(&mut app, &sim, &"n".repeat(super::super::prompt::MAX_CHARS));
+        assert_eq!(app.status, None);
+        app.update(Action::PromptEdit(Edit::Insert('x')), &sim);
+        assert_eq!(app.status.as_deref(), Some("the line is full (200 characters)"));
     }
 
     #[test]

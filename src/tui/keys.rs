@@ -334,6 +334,10 @@ pub const KEY_TABLE: &[HelpRow] = &[
             edit(KeyCode::End, Edit::End),
             edit(KeyCode::Up, Edit::Older),
             edit(KeyCode::Down, Edit::Newer),
+            bind(Key::Ctrl('a'), Action::PromptEdit(Edit::Home), &[Prompt]),
+            bind(Key::Ctrl('e'), Action::PromptEdit(Edit::End), &[Prompt]),
+            bind(Key::Ctrl('u'), Action::PromptEdit(Edit::DeleteToStart), &[Prompt]),
+            bind(Key::Ctrl('w'), Action::PromptEdit(Edit::DeleteWord), &[Prompt]),
         ],
     },
 ];

@@ -311,6 +311,8 @@ struct Console {
     law: Option<LawHandle>,
     /// The terminal is below the console's size: the flight waits.
     held_small: bool,
+    /// The flight was paused because a prompt opened: it resumes when the prompt closes.
+    paused_for_prompt: bool,
 }
 
 impl Console {
@@ -341,6 +343,7 @@ impl Console {
             debrief: None,
             law,
             held_small: false,
+            paused_for_prompt: false,
         })
     }
 
@@ -466,7 +469,10 @@ impl Console {
     }
 
     fn act(&mut self, action: Action) {
-        let Some(effect) = self.app.update(action, self.current.flight.sim()) else { return };
+        let opens_prompt = matches!(action, Action::OpenMark | Action::OpenSet);
+        let effect = self.app.update(action, self.current.flight.sim());
+        self.hold_for_prompt(opens_prompt);
+        let Some(effect) = effect else { return };
         let (now, t) = (self.now_s(), self.current.flight.sim().t_ns());
         match effect {
             Effect::Sim(command) => {
@@ -672,6 +678,22 @@ impl Console {
             self.meter.reset();
             self.log(Level::Warning, "terminal too small: paused until it is 80x24 again");
         } else {
+            self.resume();
+        }
+    }
+
+    /// The flight stands still while the operator types at a prompt it opened flying, so
+    /// that a mark or a command takes effect at the tick the prompt opened; it flies on when
+    /// the prompt closes (before what was typed is applied, at that same tick).
+    fn hold_for_prompt(&mut self, opened: bool) {
+        let running = self.current.flight.sim().is_running();
+        if opened && self.app.prompt.is_some() && !self.app.paused && running {
+            self.app.paused = true;
+            self.pacer.pause();
+            self.meter.reset();
+            self.paused_for_prompt = true;
+        } else if self.paused_for_prompt && self.app.prompt.is_none() {
+            self.paused_for_prompt = false;
             self.resume();
         }
     }

@@ -317,3 +317,24 @@ fn the_header_names_the_scenario_first_and_control_off_shows_no_law_parameter() 
     assert!(wide.contains("| control off |"), "{wide}");
     assert!(!wide.contains("control off a_alpha"), "{wide}");
 }
+
+#[test]
+fn a_long_prompt_scrolls_sideways_and_keeps_its_cursor_on_screen() {
+    let (sim, flight) = flown_to(1.0, &[]);
+    let mut app = App::default();
+    app.update(Action::OpenMark, &sim);
+    let note: String = (0..150).map(|i| char::from(b'a' + (i % 26) as u8)).collect();
+    for c in note.chars() {
+        app.update(Action::PromptEdit(super::prompt::Edit::Insert(c)), &sim);
+    }
+    let screen = render(80, 24, &app, &sim, &flight, COLOR);
+    let footer: String = (0..80).map(|x| screen.backend().buffer()[(x, 23)].symbol().to_string()).collect();
+    assert!(footer.starts_with(" mark note: "), "{footer}");
+    let tail: String = note.chars().skip(150 - 20).collect();
+    assert!(footer.contains(&tail), "the end of the line, where the cursor is, shows: {footer}");
+    let reversed = |x: u16| {
+        screen.backend().buffer()[(x, 23)].style().add_modifier.contains(ratatui::style::Modifier::REVERSED)
+    };
+    let cursor = (0..80).find(|x| reversed(*x)).expect("the cursor on the line");
+    assert!(cursor >= 75, "the cursor at the line's end, on screen: column {cursor}");
+}

@@ -913,17 +913,21 @@ fn draw_footer(frame: &mut Frame, area: Rect, s: &Screen) {
 fn prompt_line<'a>(prompt: &'a Prompt, width: usize, note: Option<&'a str>) -> Line<'a> {
     let (label, help) = match prompt.kind {
         PromptKind::Mark => (" mark note: ", "   Enter: drop the mark  Esc: cancel"),
-        PromptKind::Set => (" set key=value or rewind S: ", "   Tab: complete  Up/Down: history  Enter  Esc"),
+        PromptKind::Set => (" set key=value, rewind S, goto T, step N: ", "   Tab  Up/Down  Enter  Esc"),
     };
-    let (before, after) = prompt.split_at_cursor();
-    let mut rest = after.chars();
-    let under = rest.next().map_or(" ".to_string(), |c| c.to_string());
+    // A line longer than the field scrolls sideways to keep the cursor in sight.
+    let field = width.saturating_sub(label.chars().count() + 1);
+    let (start, end) = prompt.visible(field);
+    let chars: Vec<char> = prompt.text.chars().collect();
+    let before: String = chars[start..prompt.cursor].iter().collect();
+    let under = chars.get(prompt.cursor).map_or(" ".to_string(), |c| c.to_string());
+    let after: String = chars[(prompt.cursor + 1).min(end)..end].iter().collect();
     let cursor = Style::default().add_modifier(Modifier::REVERSED);
     let mut spans = vec![
         Span::styled(label, Style::default().add_modifier(Modifier::BOLD)),
         Span::raw(before),
         Span::styled(under, cursor),
-        Span::raw(rest.as_str()),
+        Span::raw(after),
     ];
     let used: usize = spans.iter().map(Span::width).sum();
     match note {
