@@ -301,3 +301,54 @@ fn the_expected_command_is_met_by_its_set_or_by_the_control_key_and_nothing_else
         assert!(is_corrective_command(&flying), "{flying:?}");
     }
 }
+
+#[test]
+fn responses_on_the_limit_meet_it_and_one_late_part_fails_the_whole() {
+    let config = with_a_failure();
+    let law = law_alone(&config);
+    // Exactly 5 s and 30 s after the cue: within.
+    let on_the_limit =
+        fly(&config, &[(25.0, Command::Acknowledge), (50.0, Command::SetControl(ControlMode::Off))])
+            .score(&law);
+    assert_eq!(on_the_limit.malfunctions[0].ack_latency_s, Some(5.0));
+    assert_eq!(on_the_limit.malfunctions[0].met, Some(true), "{:?}", on_the_limit.deductions);
+    assert!(
+        on_the_limit.deductions.iter().all(|d| !d.rule.starts_with("roll-off")),
+        "{:?}",
+        on_the_limit.deductions
+    );
+    // The command on time, the acknowledgement late: not met.
+    let half = fly(&config, &[(21.0, Command::SetControl(ControlMode::Off)), (26.0, Command::Acknowledge)])
+        .score(&law);
+    assert_eq!(half.malfunctions[0].met, Some(false), "{:?}", half.deductions);
+    assert_eq!(points(&half)[0], ACK_LATE);
+}
+
+#[test]
+fn the_table_shows_each_time_or_a_dash_and_the_call_as_made() {
+    let config = with_a_failure();
+    let law = law_alone(&config);
+    let silent = fly(&config, &[]).score(&law);
+    let row = silent.lines().into_iter().find(|l| l.contains("roll-off")).unwrap();
+    let cells: Vec<&str> = row.split_whitespace().collect();
+    assert_eq!(cells[..4], ["roll-off", "20.00", "-", "-"], "{row}");
+    assert!(silent.lines()[0].trim_start().starts_with("malfunction"), "a header over the rows");
+    let answered =
+        fly_answering(&config, &[(21.0, Command::Acknowledge)], Some(Call::NoGo), &law).score(&law);
+    let row = answered.lines().into_iter().find(|l| l.contains("roll-off")).unwrap();
+    assert!(row.split_whitespace().nth(2) == Some("1.00"), "{row}");
+    let asked_s = answered.go_no_go.asked_s.unwrap();
+    assert!(
+        answered
+            .go_no_go
+            .describe()
+            .starts_with(&format!("asked at {asked_s:.2} s, no-go at {asked_s:.2} s: "))
+    );
+    let plain = reference::averaging();
+    let none = fly(&plain, &[]).score(&law_alone(&plain));
+    assert!(
+        none.lines().iter().all(|l| !l.contains("malfunction")),
+        "no header without malfunctions: {:?}",
+        none.lines()
+    );
+}
