@@ -54,6 +54,13 @@ pub enum Action {
     Call(Call),
     /// Check off the next step of the procedure on screen.
     CheckNextStep,
+    /// The event log: a page older / newer, the oldest entry, back to following the newest.
+    LogOlder,
+    LogNewer,
+    LogOldest,
+    LogNewest,
+    /// Open the prompt for text to find in the event log.
+    OpenSearch,
     /// The outcome panel: hide / show it; scroll it up / down a page.
     ToggleOutcome,
     OutcomeUp,
@@ -101,6 +108,9 @@ pub enum Effect {
     TakeOver,
     /// The answer to the deploy go/no-go call: applied, and the flight flies on.
     Call(Call),
+    /// Find this text in the event log, older than the entry shown last (empty: the last
+    /// search again).
+    Search(String),
     /// The operator's quit (the flight ends as `quit`).
     Quit,
     /// Ctrl-C (the flight ends as `interrupted`).
@@ -162,6 +172,10 @@ pub struct App {
     pub outcome_hidden: bool,
     /// The outcome panel's first row shown (the view keeps it within the panel's lines).
     pub outcome_scroll: u16,
+    /// How many of the newest log entries are scrolled past (0: the log follows the flight).
+    pub log_scroll: usize,
+    /// The text the log was last searched for (its entries are highlighted).
+    pub log_search: Option<String>,
 }
 
 impl Default for App {
@@ -185,6 +199,8 @@ impl Default for App {
             deploy_call: None,
             outcome_hidden: false,
             outcome_scroll: 0,
+            log_scroll: 0,
+            log_search: None,
         }
     }
 }
@@ -200,6 +216,23 @@ pub fn current_procedure(sim: &Sim) -> Option<usize> {
         .filter(|(_, p)| p.is_open())
         .max_by_key(|(index, p)| (p.called_ns, *index))
         .map(|(index, _)| index)
+}
+
+/// How far PgUp / PgDn move the event log (entries).
+pub const LOG_PAGE_ENTRIES: usize = 5;
+
+/// Keeps the log's scroll within its `entries` (the oldest shown at the bottom at most).
+pub fn clamp_log_scroll(scroll: usize, entries: usize) -> usize {
+    scroll.min(entries.saturating_sub(1))
+}
+
+/// The newest entry older than the `scroll` shown ones whose text holds `text` (any case),
+/// searching from the newest again when none is: the scroll that shows it at the bottom.
+pub fn find_in_log(texts: &[&str], scroll: usize, text: &str) -> Option<usize> {
+    let wanted = text.to_lowercase();
+    let newest_first = || texts.iter().rev().map(|t| t.to_lowercase().contains(&wanted));
+    let older = newest_first().enumerate().skip(scroll + 1).find(|(_, hit)| *hit);
+    older.or_else(|| newest_first().enumerate().take(scroll + 1).find(|(_, hit)| *hit)).map(|(i, _)| i)
 }
 
 /// How far PgUp / PgDn move the outcome panel.
@@ -338,8 +371,29 @@ impl App {
                     }
                 }
             }
-            Action::OpenMark | Action::OpenSet => {
-                let kind = if action == Action::OpenMark { PromptKind::Mark } else { PromptKind::Set };
+            Action::LogOlder => {
+                self.log_scroll = self.log_scroll.saturating_add(LOG_PAGE_ENTRIES);
+                None
+            }
+            Action::LogNewer => {
+                self.log_scroll = self.log_scroll.saturating_sub(LOG_PAGE_ENTRIES);
+                None
+            }
+            Action::LogOldest => {
+                self.log_scroll = usize::MAX;
+                None
+            }
+            Action::LogNewest => {
+                self.log_scroll = 0;
+                self.log_search = None;
+                None
+            }
+            Action::OpenMark | Action::OpenSet | Action::OpenSearch => {
+                let kind = match action {
+                    Action::OpenMark => PromptKind::Mark,
+                    Action::OpenSet => PromptKind::Set,
+                    _ => PromptKind::Search,
+                };
                 self.prompt = Some(Prompt::new(kind));
                 // The prompt's line shows completions in the status: start it clean.
                 self.status = None;
@@ -496,6 +550,7 @@ impl App {
                 match prompt.kind {
                     PromptKind::Mark => Some(Effect::Sim(Command::Mark { note: text })),
                     PromptKind::Set => self.submit_set(text, sim),
+                    PromptKind::Search => Some(Effect::Search(text)),
                 }
             }
             _ => None,
@@ -640,6 +695,35 @@ mod tests {
         for c in text.chars() {
             assert_eq!(app.update(Action::PromptEdit(Edit::Insert(c)), sim), None);
         }
+    }
+
+    #[test]
+    fn the_log_scrolls_by_pages_and_a_search_finds_older_entries_first_then_wraps() {
+        let texts =
+            ["loaded", "CAUTION: JET roll- FAILED OFF", "mark: gust", "jet roll- failed off", "mark: two"];
+        // Newest first: "mark: two" is 0, "jet roll- failed off" 1, … "loaded" 4.
+        assert_eq!(find_in_log(&texts, 0, "failed off"), Some(1), "the newest hit older than the bottom one");
+        assert_eq!(find_in_log(&texts, 1, "FAILED"), Some(3), "the next older, any case");
+        assert_eq!(find_in_log(&texts, 3, "failed"), Some(1), "past the oldest: from the newest again");
+        assert_eq!(find_in_log(&texts, 0, "mark"), Some(2));
+        assert_eq!(find_in_log(&texts, 2, "two"), Some(0), "the bottom entry itself, on the way round");
+        assert_eq!(find_in_log(&texts, 0, "nothing"), None);
+        assert_eq!(clamp_log_scroll(usize::MAX, 5), 4);
+        assert_eq!(clamp_log_scroll(3, 0), 0);
+        let (mut app, sim) = (App::default(), sim());
+        app.update(Action::LogOlder, &sim);
+        app.update(Action::LogOlder, &sim);
+        assert_eq!(app.log_scroll, 2 * LOG_PAGE_ENTRIES);
+        app.update(Action::LogNewer, &sim);
+        assert_eq!(app.log_scroll, LOG_PAGE_ENTRIES);
+        app.update(Action::LogOldest, &sim);
+        assert_eq!(app.log_scroll, usize::MAX);
+        app.log_search = Some("x".into());
+        app.update(Action::LogNewest, &sim);
+        assert_eq!((app.log_scroll, app.log_search.as_deref()), (0, None), "back to following the flight");
+        app.update(Action::OpenSearch, &sim);
+        type_in(&mut app, &sim, "roll");
+        assert_eq!(app.update(Action::PromptSubmit, &sim), Some(Effect::Search("roll".into())));
     }
 
     #[test]

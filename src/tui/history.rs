@@ -15,7 +15,7 @@ pub const HISTORY_SPACING_S: f64 = 0.05;
 /// Firing intervals kept per jet.
 pub const STRIP_INTERVALS: usize = 4_096;
 /// Log lines kept.
-pub const LOG_LINES: usize = 500;
+pub const LOG_LINES: usize = 20_000;
 /// Marks (and rewinds) kept for the charts.
 pub const MARKS: usize = 500;
 

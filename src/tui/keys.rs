@@ -238,9 +238,9 @@ pub const KEY_TABLE: &[HelpRow] = &[
         bindings: &[char('b', Action::Rewind, FLYING_OR_AFTER)],
     },
     HelpRow {
-        keys: ":",
-        help: "key=value or rewind SECONDS (Tab completes, Up/Down recall)",
-        bindings: &[char(':', Action::OpenSet, FLYING_OR_AFTER)],
+        keys: ": /",
+        help: "key=value, rewind S, goto T, step N; / finds in the log",
+        bindings: &[char(':', Action::OpenSet, FLYING_OR_AFTER), char('/', Action::OpenSearch, VIEWING)],
     },
     HelpRow {
         keys: "m / a",
@@ -310,8 +310,12 @@ pub const KEY_TABLE: &[HelpRow] = &[
     },
     HelpRow {
         keys: "Esc, PgDn",
-        help: "close a prompt/question; outcome: hide/show, PgUp/PgDn scroll",
+        help: "close a prompt, hide the outcome; PgUp/PgDn Home/End scroll",
         bindings: &[
+            bind(Key::Code(KeyCode::PageUp), Action::LogOlder, WATCHING),
+            bind(Key::Code(KeyCode::PageDown), Action::LogNewer, WATCHING),
+            bind(Key::Code(KeyCode::Home), Action::LogOldest, WATCHING),
+            bind(Key::Code(KeyCode::End), Action::LogNewest, WATCHING),
             bind(Key::Code(KeyCode::Esc), Action::Dismiss, &[QuitQuestion, Help]),
             bind(Key::Code(KeyCode::Esc), Action::PromptCancel, &[Prompt]),
             bind(Key::Code(KeyCode::Esc), Action::ToggleOutcome, &[Outcome]),
@@ -457,9 +461,12 @@ mod tests {
                     Action::PromptComplete => {
                         app.update(Action::PromptEdit(Edit::End), &sim);
                     }
-                    // Up comes back from a page down.
+                    // Up comes back from a page down, the log's newer pages from an older one.
                     Action::OutcomeUp => {
                         app.update(Action::OutcomeDown, &sim);
+                    }
+                    Action::LogNewer | Action::LogNewest => {
+                        app.update(Action::LogOlder, &sim);
                     }
                     _ => {}
                 }

@@ -313,6 +313,8 @@ struct Console {
     held_small: bool,
     /// The flight was paused because a prompt opened: it resumes when the prompt closes.
     paused_for_prompt: bool,
+    /// The log's entries at the last frame (a scrolled log keeps its place as it grows).
+    log_entries_seen: usize,
 }
 
 impl Console {
@@ -344,6 +346,7 @@ impl Console {
             law,
             held_small: false,
             paused_for_prompt: false,
+            log_entries_seen: 0,
         })
     }
 
@@ -385,9 +388,16 @@ impl Console {
                 area = frame.area();
                 view::draw(frame, &self.screen());
             });
-            // PgDn stops where the outcome's last row shows.
+            // PgDn stops where the outcome's last row shows, PgUp at the log's oldest entry.
             let overflow = view::outcome_overflow_rows(&self.screen(), area);
             self.app.clamp_outcome_scroll(overflow);
+            // A log scrolled back stays on the entries it shows as new ones arrive.
+            let entries = self.current.flight.view().log.iter().count();
+            if self.app.log_scroll > 0 {
+                self.app.log_scroll += entries.saturating_sub(self.log_entries_seen);
+            }
+            self.log_entries_seen = entries;
+            self.app.log_scroll = app::clamp_log_scroll(self.app.log_scroll, entries);
             if let Err(e) = drawn {
                 self.terminal_gone = true;
                 return Err(e);
@@ -513,6 +523,7 @@ impl Console {
                 }
                 Err(e) => self.refuse(format!("refused: {e}")),
             },
+            Effect::Search(text) => self.search_log(text),
             Effect::Quit => self.current.flight.quit(),
             Effect::Interrupt => self.current.flight.interrupt(),
             Effect::Refused(why) => self.refuse(why),
@@ -696,6 +707,28 @@ impl Console {
             self.paused_for_prompt = false;
             self.resume();
         }
+    }
+
+    /// Scrolls the log to the newest entry older than those shown that holds `text` (empty:
+    /// the last search again), from the newest again when none is.
+    fn search_log(&mut self, text: String) {
+        let text = if text.is_empty() { self.app.log_search.clone().unwrap_or_default() } else { text };
+        if text.is_empty() {
+            return;
+        }
+        let log = &self.current.flight.view().log;
+        let texts: Vec<&str> = log.iter().map(|line| line.text.as_str()).collect();
+        let scroll = app::clamp_log_scroll(self.app.log_scroll, texts.len());
+        match app::find_in_log(&texts, scroll, &text) {
+            Some(found) => {
+                let at_s = log.iter().rev().nth(found).map_or(0.0, |line| line.time_s);
+                self.app.log_scroll = found;
+                self.app
+                    .say(format!("`{text}` at t = {at_s:.2} s (/ and Enter: the next older; End follows)"));
+            }
+            None => self.app.say(format!("`{text}` is not in the log")),
+        }
+        self.app.log_search = Some(text);
     }
 
     /// Flies on from where the flight stands.

@@ -16,6 +16,8 @@ pub enum PromptKind {
     Mark,
     /// `key=value`, or a console command (`rewind 30`).
     Set,
+    /// Text to find in the event log (`/`).
+    Search,
 }
 
 /// A line being typed: its text and the cursor (a character index into it).

@@ -769,14 +769,20 @@ fn draw_log(frame: &mut Frame, area: Rect, s: &Screen) {
     // all, except the newest, which keeps its last rows if it alone is too long.
     let mut blocks: Vec<Vec<Line>> = Vec::new();
     let mut used = 0;
-    for entry in s.flight.log.iter().rev() {
+    let entries = s.flight.log.iter().count();
+    let scroll = crate::tui::app::clamp_log_scroll(s.app.log_scroll, entries);
+    let found = s.app.log_search.as_deref().map(str::to_lowercase);
+    for entry in s.flight.log.iter().rev().skip(scroll) {
         let text = format!("{:>7.2} {}", entry.time_s, entry.text);
         let pieces = wrap(&text, width, 8);
         if used + pieces.len() > rows && !blocks.is_empty() {
             break;
         }
         used += pieces.len();
-        let style = s.theme.level(entry.level);
+        let mut style = s.theme.level(entry.level);
+        if found.as_ref().is_some_and(|f| entry.text.to_lowercase().contains(f)) {
+            style = style.add_modifier(Modifier::REVERSED);
+        }
         blocks.push(pieces.into_iter().map(|piece| Line::from(Span::styled(piece, style))).collect());
         if used >= rows {
             break;
@@ -785,7 +791,11 @@ fn draw_log(frame: &mut Frame, area: Rect, s: &Screen) {
     let mut lines: Vec<Line> = blocks.into_iter().rev().flatten().collect();
     let excess = lines.len().saturating_sub(rows);
     lines.drain(..excess);
-    frame.render_widget(Paragraph::new(lines).block(Block::bordered().title("event log")), area);
+    let title = match scroll {
+        0 => "event log".to_string(),
+        newer => format!("event log ({newer} newer below; End follows)"),
+    };
+    frame.render_widget(Paragraph::new(lines).block(Block::bordered().title(title)), area);
 }
 
 /// Splits `text` at spaces into lines of at most `width` characters, continuations
@@ -913,6 +923,7 @@ fn draw_footer(frame: &mut Frame, area: Rect, s: &Screen) {
 fn prompt_line<'a>(prompt: &'a Prompt, width: usize, note: Option<&'a str>) -> Line<'a> {
     let (label, help) = match prompt.kind {
         PromptKind::Mark => (" mark note: ", "   Enter: drop the mark  Esc: cancel"),
+        PromptKind::Search => (" find in the log: ", "   Enter: find (older first; empty: again)  Esc"),
         PromptKind::Set => (" set key=value, rewind S, goto T, step N: ", "   Tab  Up/Down  Enter  Esc"),
     };
     // A line longer than the field scrolls sideways to keep the cursor in sight.
