@@ -45,6 +45,7 @@ fn frame_benchmarks(c: &mut Criterion) {
                     debrief: None,
                     law: None,
                     deploy_call_left_s: None,
+                    drill: false,
                 };
                 terminal.draw(|frame| view::draw(frame, black_box(&screen))).unwrap();
             })

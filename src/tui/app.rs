@@ -61,6 +61,8 @@ pub enum Action {
     LogNewest,
     /// Open the prompt for text to find in the event log.
     OpenSearch,
+    /// Show the timeline (any key closes it).
+    ToggleTimeline,
     /// The outcome panel: hide / show it; scroll it up / down a page.
     ToggleOutcome,
     OutcomeUp,
@@ -145,6 +147,8 @@ pub fn tuned_parameters(sim: &Sim) -> &'static [Parameter] {
 #[derive(Clone, Debug, PartialEq)]
 pub struct App {
     pub help: bool,
+    /// The timeline overlay is shown (any key closes it, as the help).
+    pub timeline: bool,
     pub prompt: Option<Prompt>,
     /// Lines submitted at the `:` prompt, oldest first (↑/↓ browse them).
     pub set_history: Vec<String>,
@@ -182,6 +186,7 @@ impl Default for App {
     fn default() -> Self {
         Self {
             help: false,
+            timeline: false,
             prompt: None,
             set_history: Vec::new(),
             completions: Vec::new(),
@@ -275,9 +280,11 @@ impl App {
         if self.prompt.is_some() {
             return self.update_prompt(action, sim);
         }
-        if self.help {
-            // Any key closes the help and does nothing else: `q` here must not quit.
+        if self.help || self.timeline {
+            // Any key closes the help (or the timeline) and does nothing else: `q` here must
+            // not quit.
             self.help = false;
+            self.timeline = false;
             return None;
         }
         if self.confirm_quit {
@@ -405,6 +412,10 @@ impl App {
             }
             Action::ToggleHelp => {
                 self.help = true;
+                None
+            }
+            Action::ToggleTimeline => {
+                self.timeline = true;
                 None
             }
             Action::Dismiss => None,

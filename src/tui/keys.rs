@@ -45,7 +45,7 @@ impl Context {
             Context::Prompt
         } else if app.confirm_quit {
             Context::QuitQuestion
-        } else if app.help {
+        } else if app.help || app.timeline {
             Context::Help
         } else if app.deploy_call.is_some() && !ended {
             Context::DeployCall
@@ -290,9 +290,9 @@ pub const KEY_TABLE: &[HelpRow] = &[
         }],
     },
     HelpRow {
-        keys: "?",
-        help: "this help (any key closes it)",
-        bindings: &[char('?', Action::ToggleHelp, VIEWING)],
+        keys: "? / T",
+        help: "this help / the timeline (any key closes them)",
+        bindings: &[char('?', Action::ToggleHelp, VIEWING), char('T', Action::ToggleTimeline, VIEWING)],
     },
     HelpRow {
         keys: "q q",

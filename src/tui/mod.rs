@@ -10,6 +10,7 @@ pub mod keys;
 pub mod pacer;
 pub mod prompt;
 mod terminal;
+pub mod timeline;
 pub mod view;
 mod write_scenario;
 
@@ -748,6 +749,7 @@ impl Console {
             pace: Pace { warp, reading: self.meter.reading(self.pacer.warp(), self.pacer.paused()) },
             theme: self.theme,
             debrief: self.debrief.as_ref(),
+            drill: self.options.briefing == Briefing::Drill,
             law: self.current.flight.law().map(law_label),
             deploy_call_left_s: self.app.deploy_call.map(|asked_s| {
                 let timeout_s = self.current.flight.sim().config().rehearsal.go_no_go_timeout_s;

@@ -73,6 +73,7 @@ fn render_with(
         debrief,
         law: None,
         deploy_call_left_s,
+        drill: false,
     };
     terminal.draw(|frame| view::draw(frame, &screen)).unwrap();
     terminal
@@ -277,6 +278,7 @@ fn at_80x24_the_outcome_scrolls_to_its_score_and_esc_hides_it() {
             debrief: Some(&debrief),
             law: None,
             deploy_call_left_s: None,
+            drill: false,
         };
         view::outcome_overflow_rows(&screen, ratatui::layout::Rect::new(0, 0, 80, 24))
     };
@@ -337,4 +339,26 @@ fn a_long_prompt_scrolls_sideways_and_keeps_its_cursor_on_screen() {
     };
     let cursor = (0..80).find(|x| reversed(*x)).expect("the cursor on the line");
     assert!(cursor >= 75, "the cursor at the line's end, on screen: column {cursor}");
+}
+
+#[test]
+fn the_timeline_shows_the_past_a_line_at_now_and_what_is_ahead() {
+    let mut sim = Sim::new(load("bakry2022-jet-failure", &[]).unwrap());
+    let mut flight = History::default();
+    sim.advance_to(ticks(20.0), &mut flight);
+    sim.apply(descent_core::sim::Command::Mark { note: "gust".into() }, &mut flight).unwrap();
+    let app = App { timeline: true, ..App::default() };
+    let text = screen_text(&render(120, 40, &app, &sim, &flight, COLOR)).join("\n");
+    let (now, mark, fault) = (
+        text.find("-- now --").unwrap(),
+        text.find("mark: gust").unwrap(),
+        text.find("roll- fails off").unwrap(),
+    );
+    assert!(mark < now && now < fault, "the past above now, the scheduled failure below:\n{text}");
+    assert!(text.contains("timeline: ") && text.contains("scheduled (any key closes)"), "{text}");
+    let narrow = screen_text(&render(80, 24, &app, &sim, &flight, COLOR)).join("\n");
+    assert!(narrow.contains("-- now --"), "{narrow}");
+    let mut closing = app.clone();
+    assert_eq!(closing.update(Action::Quit, &sim), None, "any key closes it and does nothing else");
+    assert!(!closing.timeline && !closing.quitting);
 }

@@ -76,6 +76,8 @@ pub struct Screen<'a> {
     pub law: Option<String>,
     /// While the deploy go/no-go question is open: the wall seconds left to answer it.
     pub deploy_call_left_s: Option<f64>,
+    /// A drill: the timeline hides the scheduled jet faults.
+    pub drill: bool,
 }
 
 pub fn draw(frame: &mut Frame, screen: &Screen) {
@@ -119,6 +121,8 @@ pub fn draw(frame: &mut Frame, screen: &Screen) {
     draw_footer(frame, footer, screen);
     if screen.app.help {
         draw_help(frame, screen);
+    } else if screen.app.timeline {
+        draw_timeline(frame, screen);
     } else if screen.sim.status() != &Status::Running && !screen.app.outcome_hidden {
         draw_outcome(frame, screen);
     }
@@ -961,6 +965,34 @@ fn centered(area: Rect, width: u16, height: u16) -> Rect {
     let width = width.min(area.width);
     let height = height.min(area.height);
     Rect { x: area.x + (area.width - width) / 2, y: area.y + (area.height - height) / 2, width, height }
+}
+
+/// The timeline overlay: what happened, a line at now, and what is scheduled; the window
+/// keeps now in sight with the latest of the past above it.
+fn draw_timeline(frame: &mut Frame, s: &Screen) {
+    let entries = crate::tui::timeline::timeline(s.sim, s.flight, s.drill);
+    let area = centered(frame.area(), 78, frame.area().height.saturating_sub(2));
+    let rows = area.height.saturating_sub(2) as usize;
+    let width = area.width.saturating_sub(2) as usize;
+    let past = entries.iter().filter(|e| !e.ahead).count();
+    let line_of = |e: &crate::tui::timeline::Entry| {
+        let text = format!("{:>8.2}  {:<9} {}", e.time_s, e.kind, e.text);
+        let style = if e.ahead { Style::default().add_modifier(Modifier::DIM) } else { Style::default() };
+        Line::from(Span::styled(shorten_end(&text, width), style))
+    };
+    let mut lines: Vec<Line> = entries[..past].iter().map(line_of).collect();
+    let now = format!("{:>8.2}  -- now --", s.sim.time_s());
+    lines.push(Line::from(Span::styled(now, s.theme.fg(Color::Cyan).add_modifier(Modifier::BOLD))));
+    let ahead: Vec<Line> = entries[past..].iter().map(line_of).collect();
+    // Now and up to a third of the window of what is ahead, the rest the latest past.
+    let shown_ahead = ahead.len().min(rows / 3);
+    let keep_past = rows.saturating_sub(shown_ahead).min(lines.len());
+    let start = lines.len() - keep_past;
+    let mut shown: Vec<Line> = lines.split_off(start);
+    shown.extend(ahead.into_iter().take(rows.saturating_sub(shown.len())));
+    let title = format!("timeline: {past} so far, {} scheduled (any key closes)", entries.len() - past);
+    frame.render_widget(Clear, area);
+    frame.render_widget(Paragraph::new(shown).block(Block::bordered().title(title)), area);
 }
 
 fn draw_help(frame: &mut Frame, s: &Screen) {
