@@ -389,11 +389,15 @@ impl Console {
                 area = frame.area();
                 view::draw(frame, &self.screen());
             });
-            // PgDn stops where the outcome's last row shows, PgUp at the log's oldest entry.
-            let overflow = view::outcome_overflow_rows(&self.screen(), area);
-            self.app.clamp_outcome_scroll(overflow);
-            // A log scrolled back stays on the entries it shows as new ones arrive.
-            let entries = self.current.flight.view().log.iter().count();
+            // PgDn stops where the outcome's last row shows (there is an outcome only once
+            // the flight has ended: its summary is not worked out every frame in flight).
+            if !self.current.flight.sim().is_running() {
+                let overflow = view::outcome_overflow_rows(&self.screen(), area);
+                self.app.clamp_outcome_scroll(overflow);
+            }
+            // PgUp stops at the log's oldest entry; a log scrolled back stays on the entries
+            // it shows as new ones arrive.
+            let entries = self.current.flight.view().log.len();
             if self.app.log_scroll > 0 {
                 self.app.log_scroll += entries.saturating_sub(self.log_entries_seen);
             }

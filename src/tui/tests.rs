@@ -33,20 +33,7 @@ fn render(
     flight: &History,
     theme: Theme,
 ) -> Terminal<TestBackend> {
-    render_asking(width, height, app, sim, flight, theme, None)
-}
-
-/// As `render`, with the deploy go/no-go question open (`Some`: the seconds left).
-fn render_asking(
-    width: u16,
-    height: u16,
-    app: &App,
-    sim: &Sim,
-    flight: &History,
-    theme: Theme,
-    deploy_call_left_s: Option<f64>,
-) -> Terminal<TestBackend> {
-    render_with(width, height, app, sim, flight, theme, deploy_call_left_s, None)
+    render_with(width, height, app, sim, flight, theme, None, None)
 }
 
 /// As `render`, with the question's seconds left and a debrief in the outcome panel.
@@ -228,7 +215,7 @@ fn the_help_fits_24_rows_whole() {
 fn the_deploy_question_takes_the_key_line_and_only_g_and_n_answer_it() {
     let (sim, flight) = flown_to(5.0, &[]);
     let app = App { paused: true, deploy_call: Some(0.0), ..App::default() };
-    let screen = render_asking(80, 24, &app, &sim, &flight, COLOR, Some(24.6));
+    let screen = render_with(80, 24, &app, &sim, &flight, COLOR, Some(24.6), None);
     let footer: String = (0..80).map(|x| screen.backend().buffer()[(x, 23)].symbol().to_string()).collect();
     assert!(footer.starts_with(" DEPLOY: go / no-go?   g go   n no-go   (25 s left"), "{footer}");
     use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};

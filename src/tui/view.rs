@@ -773,7 +773,7 @@ fn draw_log(frame: &mut Frame, area: Rect, s: &Screen) {
     // all, except the newest, which keeps its last rows if it alone is too long.
     let mut blocks: Vec<Vec<Line>> = Vec::new();
     let mut used = 0;
-    let entries = s.flight.log.iter().count();
+    let entries = s.flight.log.len();
     let scroll = crate::tui::app::clamp_log_scroll(s.app.log_scroll, entries);
     let found = s.app.log_search.as_deref().map(str::to_lowercase);
     for entry in s.flight.log.iter().rev().skip(scroll) {
